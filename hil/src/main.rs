@@ -1,0 +1,2 @@
+//! `hil`: the swarm-hil command line.
+fn main() {}
