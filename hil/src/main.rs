@@ -1,2 +1,5 @@
-//! `hil`: the swarm-hil command line.
-fn main() {}
+//! `hil`: the swarm-hil command line (see `hil --help`).
+
+fn main() -> std::process::ExitCode {
+    hil::cli::main()
+}

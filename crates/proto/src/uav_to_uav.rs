@@ -71,3 +71,21 @@ pub struct Entry {
     /// Priority 1 (low) … 3 (high).
     pub priority: u8,
 }
+
+/// A heartbeat: the sender's fused view of the swarm.
+///
+/// `entries[0]` is the sender's own entry (its id must equal the envelope sender) and no id
+/// appears twice; decode and encode both check this.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct Heartbeat {
+    /// Sender's own entry first, then the entries it knows.
+    pub entries: Vec<Entry>,
+}
+
+/// Bytes of one [`Entry`] on the wire (bincode fixed-int encoding, independent of the values):
+/// id 4, valency 2, total known 2, position 24, velocity 24, GPS time 8, mode 4 (enum tag as u32),
+/// replacement 4, target 4, want target 4, cost 4, status 4, priority 1.
+pub const ENTRY_WIRE_LEN: usize = 89;
+
+/// Bytes of a heartbeat body besides its entries: the u64 length of the entry list.
+pub const HEARTBEAT_BODY_OVERHEAD: usize = 8;

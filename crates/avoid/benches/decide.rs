@@ -1,0 +1,113 @@
+//! One decision with 0, 1, 8 and 32 neighbours and 0 or 3 obstacles (`cargo bench -p avoid`).
+
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use avoid::{
+    Agent, DVec2, DVec3, Neighbour, ObstacleShape, Obstacles, Params, Scratch, decide, decide_with,
+};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+
+/// Neighbours on a spiral around the own UAV (25–73 m away), each flying a different way, so
+/// that several cones overlap the desired velocity.
+fn neighbours(n: usize) -> Vec<Neighbour> {
+    (0..n)
+        .map(|k| {
+            let a = k as f64 * 2.399_963;
+            let r = 25.0 + 48.0 * (k as f64 + 0.5) / n.max(1) as f64;
+            let pos = DVec2::from_angle(a) * r;
+            let vel = DVec2::from_angle(a * 1.7 + 1.0) * 4.0;
+            Neighbour {
+                id: k as u32 + 2,
+                position: pos.extend(60.0),
+                velocity: vel.extend(0.0),
+                priority: 1 + (k % 3) as u8,
+                age_s: 0.3,
+            }
+        })
+        .collect()
+}
+
+fn obstacles(with: bool, params: &Params) -> Obstacles {
+    if !with {
+        return Obstacles::empty();
+    }
+    let v = |pts: &[(f64, f64)]| pts.iter().map(|&(x, y)| DVec2::new(x, y)).collect();
+    Obstacles::new(
+        &[
+            ObstacleShape::Circle {
+                center: DVec2::new(80.0, 10.0),
+                radius_m: 30.0,
+            },
+            ObstacleShape::Polygon {
+                vertices: v(&[(-60.0, 50.0), (-20.0, 50.0), (-20.0, 90.0), (-60.0, 90.0)]),
+            },
+            ObstacleShape::Polygon {
+                vertices: v(&[
+                    (0.0, -90.0),
+                    (80.0, -90.0),
+                    (80.0, -65.0),
+                    (25.0, -65.0),
+                    (25.0, -40.0),
+                    (0.0, -40.0),
+                ]),
+            },
+        ],
+        params,
+    )
+    .expect("valid obstacles")
+}
+
+fn bench(c: &mut Criterion) {
+    let params = Params::default();
+    let own = Agent {
+        id: 1,
+        position: DVec3::new(0.0, 0.0, 60.0),
+        velocity: DVec3::new(4.0, 1.0, 0.0),
+        priority: 2,
+    };
+    let desired = DVec3::new(5.0, 0.0, 0.0);
+    let mut group = c.benchmark_group("decide");
+    group
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_secs(1))
+        .sample_size(50);
+    for with_obstacles in [false, true] {
+        let obs = obstacles(with_obstacles, &params);
+        for n in [0usize, 1, 8, 32] {
+            let nbs = neighbours(n);
+            let label = format!("{n}nb_{}obs", if with_obstacles { 3 } else { 0 });
+            group.bench_with_input(BenchmarkId::new("fresh", &label), &nbs, |b, nbs| {
+                b.iter(|| {
+                    decide(
+                        black_box(&params),
+                        black_box(&own),
+                        desired,
+                        black_box(nbs),
+                        &obs,
+                    )
+                })
+            });
+            let mut scratch = Scratch::default();
+            group.bench_with_input(BenchmarkId::new("scratch", &label), &nbs, |b, nbs| {
+                b.iter(|| {
+                    decide_with(
+                        &mut scratch,
+                        black_box(&params),
+                        black_box(&own),
+                        desired,
+                        black_box(nbs),
+                        &obs,
+                    )
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,302 @@
+//! The collision avoidance algorithm of section 3.4, Steps 1–6.
+
+use glam::{DVec2, DVec3};
+
+use crate::candidates::{Cand, Reach, phase1, phase2};
+use crate::colregs::{Side, classify};
+use crate::cone::{Ctx, Shape};
+use crate::decision::{Constraint, Decision, DecisionMode, Fallback, Source};
+use crate::gather::{Active, Agent, Neighbour, gather_neighbours, gather_obstacles, phys_time};
+use crate::obstacles::Obstacles;
+use crate::params::Params;
+
+/// Reusable buffers, so that repeated decisions do not allocate (see [`decide_with`]).
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
+    active: Vec<Active>,
+    cands: Vec<Cand>,
+    rays: Vec<(DVec2, DVec2)>,
+}
+
+/// One decision (Steps 1–6 of section 3.4). Total: never panics and never returns NaN, whatever
+/// the input. Allocates its working buffers; [`decide_with`] reuses them.
+pub fn decide(
+    params: &Params,
+    own: &Agent,
+    desired_velocity: DVec3,
+    neighbours: &[Neighbour],
+    obstacles: &Obstacles,
+) -> Decision {
+    // Sized once so that the buffers do not grow step by step during the decision.
+    let n = neighbours.len() + obstacles.circles.len() + obstacles.pieces.len();
+    let mut scratch = Scratch {
+        active: Vec::with_capacity(n),
+        cands: Vec::with_capacity(4 * n + 8),
+        rays: Vec::new(),
+    };
+    decide_with(
+        &mut scratch,
+        params,
+        own,
+        desired_velocity,
+        neighbours,
+        obstacles,
+    )
+}
+
+fn finite_or_zero(x: f64) -> f64 {
+    if x.is_finite() { x } else { 0.0 }
+}
+
+/// [`decide`] with caller-owned buffers.
+pub fn decide_with(
+    scratch: &mut Scratch,
+    params: &Params,
+    own: &Agent,
+    desired_velocity: DVec3,
+    neighbours: &[Neighbour],
+    obstacles: &Obstacles,
+) -> Decision {
+    let rp = params.resolve();
+    let desired = DVec3::new(
+        finite_or_zero(desired_velocity.x),
+        finite_or_zero(desired_velocity.y),
+        finite_or_zero(desired_velocity.z),
+    );
+    let mut decision = Decision {
+        mode: DecisionMode::Free,
+        desired,
+        chosen: desired,
+        cost: 0.0,
+        candidates_tried: 0,
+        constraints: Vec::new(),
+        fallback: None,
+        neighbours_in_range: 0,
+        neighbours_ignored: 0,
+        intruders: 0,
+        obstacles_in_range: 0,
+        variant: rp.variant,
+    };
+    if !own.position.is_finite() {
+        decision.mode = DecisionMode::NoAdmissibleVelocity;
+        decision.fallback = Some(Fallback::InvalidOwnState);
+        decision.chosen = DVec3::ZERO;
+        decision.cost = desired.truncate().length();
+        return decision;
+    }
+    let p = own.position.truncate();
+    let va = if own.velocity.is_finite() {
+        own.velocity.truncate()
+    } else {
+        DVec2::ZERO
+    };
+    let vd = desired.truncate().clamp_length_max(rp.vmax);
+    let reach = Reach {
+        vmax: rp.vmax,
+        c: va.clamp_length_max(rp.vmax),
+        dv: rp.dv,
+    };
+    let ctx = Ctx {
+        own: p,
+        tau: rp.tau,
+        obstacles,
+    };
+
+    let active = &mut scratch.active;
+    active.clear();
+    gather_neighbours(&rp, own, va, vd, neighbours, active, &mut decision);
+    gather_obstacles(&rp, p, obstacles, active, &mut decision);
+
+    let admissible = |v: DVec2, relaxed: bool, act: &[Active]| {
+        act.iter().all(|a| !a.shape.forbids(v, &ctx, relaxed))
+    };
+    let mut tried = 0u32;
+    let cands = &mut scratch.cands;
+    let rays = &mut scratch.rays;
+    // With an acceleration limit the cheapest admissible velocity within one period's reach can
+    // be a slow creep inside a truncated cone that never reaches the cone's tangent. So the
+    // goal is chosen over the whole speed disc first, and the command then tracks that goal
+    // within the reachable set.
+    let mut chosen = None;
+    let mut beyond_reach = None;
+    if reach.dv.is_finite() {
+        let speed_disc = Reach {
+            dv: f64::INFINITY,
+            ..reach
+        };
+        if let Some(goal) = search(vd, &speed_disc, active, &ctx, cands, rays, &mut tried) {
+            chosen = if reach.contains(goal) {
+                Some(goal)
+            } else {
+                search(goal, &reach, active, &ctx, cands, rays, &mut tried)
+            };
+            if chosen.is_none() {
+                // Admissible velocities exist, none within one period's acceleration: safety
+                // first, take the admissible velocity nearest to where the UAV can get.
+                let near = reach.project(goal);
+                beyond_reach =
+                    search(near, &speed_disc, active, &ctx, cands, rays, &mut tried).or(Some(goal));
+            }
+        }
+    }
+    if let Some(v) = beyond_reach {
+        decision.mode = DecisionMode::NoAdmissibleVelocity;
+        decision.fallback = Some(Fallback::AccelerationLimitExceeded {
+            excess_mps: ((v - reach.c).length() - reach.dv).max(0.0),
+        });
+        chosen = Some(v);
+    }
+    if chosen.is_none() {
+        chosen = search(vd, &reach, active, &ctx, cands, rays, &mut tried);
+    }
+    let first = reach.project(vd);
+    if beyond_reach.is_some() {
+    } else if chosen.is_none() {
+        for c in cands.iter_mut() {
+            c.cost = c.v.distance_squared(vd);
+        }
+        cands.push(Cand {
+            v: first,
+            cost: first.distance_squared(vd),
+        });
+        decision.mode = DecisionMode::NoAdmissibleVelocity;
+        chosen = fallback(
+            cands,
+            active,
+            &ctx,
+            rp.side_rule,
+            &mut decision,
+            &admissible,
+        );
+    } else if decision.intruders > 0 {
+        decision.mode = DecisionMode::Separating;
+    } else if chosen != Some(first) {
+        decision.mode = DecisionMode::Avoiding;
+    }
+    let chosen = chosen.unwrap_or(reach.c);
+    decision.candidates_tried = tried;
+    decision.chosen = DVec3::new(chosen.x, chosen.y, desired.z);
+    decision.cost = chosen.distance(desired.truncate());
+    trace(active, vd, chosen, &ctx, &mut decision);
+    decision
+}
+
+/// Steps 5–6 over one reachable set: the cheapest admissible candidate, or `None`. Leaves the
+/// candidates tried in `cands` for the fallback.
+fn search(
+    vd: DVec2,
+    reach: &Reach,
+    active: &[Active],
+    ctx: &Ctx<'_>,
+    cands: &mut Vec<Cand>,
+    rays: &mut Vec<(DVec2, DVec2)>,
+    tried: &mut u32,
+) -> Option<DVec2> {
+    let admissible = |v: DVec2| active.iter().all(|a| !a.shape.forbids(v, ctx, false));
+    cands.clear();
+    let first = reach.project(vd);
+    *tried += 1;
+    if admissible(first) {
+        return Some(first);
+    }
+    phase1(vd, reach, active.iter().map(|a| &a.shape), cands);
+    cands.sort_unstable_by(|a, b| a.cost.total_cmp(&b.cost));
+    for c in cands.iter() {
+        *tried += 1;
+        if admissible(c.v) {
+            return Some(c.v);
+        }
+    }
+    let start = cands.len();
+    phase2(vd, reach, active.iter().map(|a| &a.shape), rays, cands);
+    let mut best: Option<Cand> = None;
+    for c in &cands[start..] {
+        if best.is_none_or(|b| c.cost < b.cost) {
+            *tried += 1;
+            if admissible(c.v) {
+                best = Some(*c);
+            }
+        }
+    }
+    best.map(|b| b.v)
+}
+
+/// No admissible candidate: relax the side rule, else take the longest time to collision.
+fn fallback(
+    cands: &[Cand],
+    active: &[Active],
+    ctx: &Ctx<'_>,
+    side_rule: bool,
+    decision: &mut Decision,
+    admissible: &impl Fn(DVec2, bool, &[Active]) -> bool,
+) -> Option<DVec2> {
+    let mut best: Option<Cand> = None;
+    if side_rule {
+        for c in cands {
+            if best.is_none_or(|b| c.cost < b.cost) && admissible(c.v, true, active) {
+                best = Some(*c);
+            }
+        }
+        if let Some(b) = best {
+            decision.fallback = Some(Fallback::SideRuleRelaxed);
+            return Some(b.v);
+        }
+    }
+    let mut best_t = f64::NEG_INFINITY;
+    for c in cands {
+        let t = active
+            .iter()
+            .map(|a| phys_time(a, c.v, ctx))
+            .fold(f64::INFINITY, f64::min);
+        if t > best_t || (t == best_t && best.is_none_or(|b| c.cost < b.cost)) {
+            best_t = t;
+            best = Some(*c);
+        }
+    }
+    decision.fallback = Some(Fallback::LongestTimeToCollision {
+        time_to_collision_s: best_t.is_finite().then_some(best_t),
+    });
+    best.map(|b| b.v)
+}
+
+/// Fills `decision.constraints` with the velocity obstacles that shaped the choice.
+fn trace(active: &[Active], vd: DVec2, chosen: DVec2, ctx: &Ctx<'_>, decision: &mut Decision) {
+    let towards = (vd - chosen).normalize_or_zero() * 1e-4;
+    for a in active {
+        let blocked = a.shape.forbids(vd, ctx, false);
+        let violated = a.shape.forbids(chosen, ctx, false);
+        let binding = towards != DVec2::ZERO && a.shape.forbids(chosen + towards, ctx, false);
+        if !(blocked || binding || violated) {
+            continue;
+        }
+        let side = match (a.shape, a.source) {
+            (
+                Shape::Cone {
+                    apex,
+                    axis,
+                    right,
+                    left,
+                    ..
+                },
+                _,
+            ) => Some(classify(chosen - apex, axis, right, left)),
+            (Shape::KeepApart { .. }, Source::Neighbour { .. }) => Some(Side::Apart),
+            _ => None,
+        };
+        let finite = |t: f64| t.is_finite().then_some(t);
+        decision.constraints.push(Constraint {
+            source: a.source,
+            kind: a.kind,
+            distance_m: a.distance,
+            time_to_collision_desired_s: finite(phys_time(a, vd, ctx)),
+            time_to_collision_chosen_s: finite(phys_time(a, chosen, ctx)),
+            side,
+            blocked_desired: blocked,
+            binding,
+            violated,
+        });
+    }
+    decision
+        .constraints
+        .sort_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
+}

@@ -1,0 +1,310 @@
+//! Steps 1–4: the neighbours and obstacles that count, turned into velocity obstacles.
+
+use glam::{DVec2, DVec3};
+use serde::{Deserialize, Serialize};
+
+use crate::colregs::{Side, classify};
+use crate::cone::{Ctx, Lock, Shape, disc_time, piece_tangents, piece_time, tangents};
+use crate::decision::{ConstraintKind, Decision, Source};
+use crate::obstacles::Obstacles;
+use crate::params::{Resolved, Variant};
+use crate::polygon;
+
+/// The own UAV, as measured now.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Agent {
+    /// UAV id.
+    pub id: u32,
+    /// Position (ENU, m).
+    pub position: DVec3,
+    /// Velocity (m/s).
+    pub velocity: DVec3,
+    /// Priority 1 (low) … 3 (high).
+    pub priority: u8,
+}
+
+/// A neighbour as last reported in a heartbeat.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Neighbour {
+    /// UAV id.
+    pub id: u32,
+    /// Position at its GPS time (ENU, m).
+    pub position: DVec3,
+    /// Velocity at its GPS time (m/s).
+    pub velocity: DVec3,
+    /// Priority 1 (low) … 3 (high).
+    pub priority: u8,
+    /// `now - GPS time` of the report (s); the position is extrapolated by `velocity * age_s`.
+    pub age_s: f64,
+}
+
+/// One velocity obstacle with what the trace needs about it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Active {
+    pub shape: Shape,
+    pub source: Source,
+    pub kind: ConstraintKind,
+    pub distance: f64,
+    phys: Phys,
+}
+
+/// What "losing the safe distance" means for a constraint.
+#[derive(Clone, Copy, Debug)]
+enum Phys {
+    /// Neighbour at relative position `d`, moving at `vb`; safe distance `r`.
+    Moving { d: DVec2, vb: DVec2, r: f64 },
+    /// Static disc at relative centre `c`, safety radius `r`.
+    Disc { c: DVec2, r: f64 },
+    /// Expanded convex piece.
+    Piece(u32),
+}
+
+/// Share of the avoidance the own UAV takes towards a neighbour (section "Priorities" of the
+/// crate docs): all of it towards a higher priority, half towards a lower one, and the
+/// variant's share between equals. The two shares of a pair always add up to at least 1.
+fn effort(own: u8, other: u8, variant: Variant) -> f64 {
+    match other.cmp(&own) {
+        std::cmp::Ordering::Greater => 1.0,
+        std::cmp::Ordering::Less => 0.5,
+        std::cmp::Ordering::Equal => match variant {
+            Variant::Vo => 1.0,
+            Variant::Rvo => 0.5,
+        },
+    }
+}
+
+/// Step 1–3: neighbours inside the 3-D gate become cones (or keep-apart half-planes when
+/// closer than the planning radius).
+pub(crate) fn gather_neighbours(
+    rp: &Resolved,
+    own: &Agent,
+    va: DVec2,
+    vd: DVec2,
+    neighbours: &[Neighbour],
+    active: &mut Vec<Active>,
+    decision: &mut Decision,
+) {
+    let r_plan = rp.safe + rp.margin;
+    for nb in neighbours {
+        if nb.id == own.id
+            || !nb.position.is_finite()
+            || !nb.velocity.is_finite()
+            || !nb.age_s.is_finite()
+        {
+            decision.neighbours_ignored += 1;
+            continue;
+        }
+        let pos = nb.position + nb.velocity * nb.age_s.max(0.0);
+        if (pos.z - own.position.z).abs() > rp.height {
+            continue;
+        }
+        let d = pos.truncate() - own.position.truncate();
+        let dist2 = d.length_squared();
+        if dist2 > rp.range_sq || !dist2.is_finite() {
+            continue;
+        }
+        decision.neighbours_in_range += 1;
+        let vb = nb.velocity.truncate();
+        let e = effort(own.priority, nb.priority, rp.variant);
+        let apex = va * (1.0 - e) + vb * e;
+        let dist = dist2.sqrt();
+        // Coincident UAVs: any axis will do as long as the two agree on opposite ones.
+        let axis = if dist > 1e-9 {
+            d / dist
+        } else if own.id < nb.id {
+            DVec2::X
+        } else {
+            DVec2::NEG_X
+        };
+        let source = Source::Neighbour {
+            id: nb.id,
+            priority: nb.priority,
+            effort: e,
+        };
+        let phys = Phys::Moving { d, vb, r: rp.safe };
+        let (shape, kind) = if dist < rp.safe {
+            decision.intruders += 1;
+            (
+                Shape::KeepApart {
+                    apex,
+                    axis,
+                    speed: rp.separation,
+                },
+                ConstraintKind::MoveApart,
+            )
+        } else if dist <= r_plan {
+            (
+                Shape::KeepApart {
+                    apex,
+                    axis,
+                    speed: 0.0,
+                },
+                ConstraintKind::NoCloser,
+            )
+        } else {
+            let (right, left) = tangents(axis, dist, r_plan);
+            let w = vd - apex;
+            let conflict = right.perp_dot(w) > 0.0 && w.perp_dot(left) > 0.0;
+            // The side already being passed is kept (both UAVs see the same relative velocity,
+            // so they agree); an undecided pass goes to the right.
+            let lock = if !rp.side_rule || !conflict {
+                Lock::None
+            } else if classify(va - apex, axis, right, left) == Side::Left {
+                Lock::Left
+            } else {
+                Lock::Right
+            };
+            let kind = match lock {
+                Lock::None => ConstraintKind::Cone,
+                Lock::Right => ConstraintKind::ConeRightOnly,
+                Lock::Left => ConstraintKind::ConeLeftKept,
+            };
+            (
+                Shape::Cone {
+                    apex,
+                    axis,
+                    right,
+                    left,
+                    lock,
+                },
+                kind,
+            )
+        };
+        active.push(Active {
+            shape,
+            source,
+            kind,
+            distance: dist,
+            phys,
+        });
+    }
+}
+
+/// Step 4: static circles and polygon pieces within `obstacle_range_m`.
+pub(crate) fn gather_obstacles(
+    rp: &Resolved,
+    p: DVec2,
+    obstacles: &Obstacles,
+    active: &mut Vec<Active>,
+    decision: &mut Decision,
+) {
+    let (safe_w, plan_w) = (
+        obstacles.safe_width,
+        obstacles.safe_width + obstacles.margin,
+    );
+    for c in &obstacles.circles {
+        let rel = c.center - p;
+        let dist = rel.length();
+        let plan = c.radius + plan_w;
+        if dist - plan > rp.obstacle_range {
+            continue;
+        }
+        decision.obstacles_in_range += 1;
+        let axis = if dist > 1e-9 { rel / dist } else { DVec2::X };
+        let source = Source::Obstacle {
+            index: c.index as u32,
+            piece: None,
+        };
+        let phys = Phys::Disc {
+            c: rel,
+            r: c.radius + safe_w,
+        };
+        let (shape, kind) = if dist < c.radius + safe_w {
+            decision.intruders += 1;
+            let s = Shape::KeepApart {
+                apex: DVec2::ZERO,
+                axis,
+                speed: rp.separation,
+            };
+            (s, ConstraintKind::MoveApart)
+        } else if dist <= plan {
+            (
+                Shape::KeepApart {
+                    apex: DVec2::ZERO,
+                    axis,
+                    speed: 0.0,
+                },
+                ConstraintKind::NoCloser,
+            )
+        } else {
+            let (right, left) = tangents(axis, dist, plan);
+            (
+                Shape::Circle {
+                    center: rel,
+                    radius: plan,
+                    right,
+                    left,
+                },
+                ConstraintKind::Circle,
+            )
+        };
+        active.push(Active {
+            shape,
+            source,
+            kind,
+            distance: dist - c.radius,
+            phys,
+        });
+    }
+    for (k, piece) in obstacles.pieces.iter().enumerate() {
+        if (piece.centroid - p).length() - piece.bound_radius > rp.obstacle_range {
+            continue;
+        }
+        decision.obstacles_in_range += 1;
+        let clearance = polygon::signed_distance(&piece.original, p);
+        let source = Source::Obstacle {
+            index: piece.obstacle as u32,
+            piece: Some(k as u32),
+        };
+        // The edge the own position is least inside of is the quickest way out.
+        let (n_out, depth) = piece.edges.iter().map(|&(n, d)| (n, n.dot(p) - d)).fold(
+            (DVec2::X, f64::NEG_INFINITY),
+            |a, b| if b.1 > a.1 { b } else { a },
+        );
+        let phys = Phys::Piece(k as u32);
+        let (shape, kind) = if depth <= 0.0 {
+            if clearance < safe_w {
+                decision.intruders += 1;
+                let s = Shape::KeepApart {
+                    apex: DVec2::ZERO,
+                    axis: -n_out,
+                    speed: rp.separation,
+                };
+                (s, ConstraintKind::MoveApart)
+            } else {
+                let s = Shape::KeepApart {
+                    apex: DVec2::ZERO,
+                    axis: -n_out,
+                    speed: 0.0,
+                };
+                (s, ConstraintKind::NoCloser)
+            }
+        } else {
+            let (right, left) = piece_tangents(piece, p);
+            (
+                Shape::Piece {
+                    piece: k as u32,
+                    right,
+                    left,
+                },
+                ConstraintKind::Polygon,
+            )
+        };
+        active.push(Active {
+            shape,
+            source,
+            kind,
+            distance: clearance,
+            phys,
+        });
+    }
+}
+
+/// When the safe distance to this constraint is first lost at velocity `v`.
+pub(crate) fn phys_time(a: &Active, v: DVec2, ctx: &Ctx<'_>) -> f64 {
+    match a.phys {
+        Phys::Moving { d, vb, r } => disc_time(d, v - vb, r),
+        Phys::Disc { c, r } => disc_time(c, v, r),
+        Phys::Piece(k) => piece_time(&ctx.obstacles.pieces[k as usize], ctx.own, v),
+    }
+}

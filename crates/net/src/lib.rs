@@ -1,0 +1,18 @@
+//! What every swarm-hil process needs around its sans-IO core: UDP sockets made with `socket2`
+//! (unicast, multicast groups on an interface), the run's address layout, swarm key files and
+//! the clocks (wall clock for signing, sim-time estimate between plant samples).
+//!
+//! ```
+//! let layout = net::RunLayout::local(47_000);
+//! assert_eq!(layout.air.port(), 47_000);
+//! ```
+
+mod clock;
+mod keyfile;
+mod layout;
+mod udp;
+
+pub use crate::clock::{SimClock, wall_us};
+pub use crate::keyfile::{KeyFileError, generate_key, read_key, write_key};
+pub use crate::layout::RunLayout;
+pub use crate::udp::{MAX_DATAGRAM, multicast_receiver, multicast_sender, unicast};

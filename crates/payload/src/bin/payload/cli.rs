@@ -1,0 +1,155 @@
+//! Command line of the `payload` binary.
+
+use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+
+/// One UAV's payload software: mission state machine, heartbeat fusion and velocity-obstacle
+/// avoidance, linked to the plant (shared memory or the UDP bridge) and to the mesh and the GCS
+/// over UDP.
+#[derive(Debug, Parser)]
+#[command(name = "payload", version, args_conflicts_with_subcommands = true)]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: Option<Sub>,
+    #[command(flatten)]
+    pub fly: FlyArgs,
+}
+
+/// Subcommands besides flying.
+#[derive(Debug, Subcommand)]
+pub enum Sub {
+    /// Write a new random swarm key (64 hex digits, mode 0600) to FILE.
+    Keygen {
+        /// Where to write the key; an existing file is never overwritten.
+        file: PathBuf,
+    },
+}
+
+/// Options of a flying payload.
+#[derive(Debug, clap::Args)]
+pub struct FlyArgs {
+    /// This UAV's id (any u32; the paper's HIL uses 102 … 25600).
+    #[arg(long)]
+    pub id: Option<u32>,
+    /// Plant link: `shm` (iceoryx2 shared memory, same machine) or `udp://HOST:PORT` (the
+    /// plant's bridge, for a board on the LAN).
+    #[arg(long, default_value = "shm")]
+    pub plant: String,
+    /// Run namespace of the iceoryx2 services (as given to `hil plant`).
+    #[arg(long, default_value = "swarm")]
+    pub namespace: String,
+    /// Radio: `air://HOST:PORT` (the air emulator) or `multicast://GROUP:PORT` (a real LAN).
+    #[arg(long)]
+    pub radio: String,
+    /// GCS → UAV multicast group.
+    #[arg(long)]
+    pub downlink: SocketAddrV4,
+    /// UAV → GCS multicast group (status and heartbeats as sent).
+    #[arg(long)]
+    pub uplink: SocketAddrV4,
+    /// Address of the interface for the multicast groups and the radio socket.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub interface: Ipv4Addr,
+    /// The recorder, for avoidance decisions (optional).
+    #[arg(long)]
+    pub recorder: Option<SocketAddr>,
+    /// Swarm key file (see `payload keygen`).
+    #[arg(long, conflicts_with = "no_key")]
+    pub key: Option<PathBuf>,
+    /// Fly without a key: nothing is signed or verified (a warning is logged).
+    #[arg(long)]
+    pub no_key: bool,
+    /// Sim-time speed of the run (1 for real boards).
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f64,
+    /// Write the final counters as JSON to this file on exit.
+    #[arg(long)]
+    pub counters_out: Option<PathBuf>,
+}
+
+/// Where the payload reaches the plant.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PlantAddr {
+    /// iceoryx2 shared memory.
+    Shm,
+    /// The plant's UDP bridge.
+    Udp(SocketAddr),
+}
+
+/// Where the payload's heartbeats go.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RadioAddr {
+    /// Through the air emulator.
+    Air(SocketAddr),
+    /// A multicast group on a real LAN.
+    Multicast(SocketAddrV4),
+}
+
+impl FlyArgs {
+    pub fn plant_addr(&self) -> Result<PlantAddr> {
+        match self.plant.as_str() {
+            "shm" => Ok(PlantAddr::Shm),
+            other => match other.strip_prefix("udp://") {
+                Some(addr) => Ok(PlantAddr::Udp(
+                    addr.parse().with_context(|| format!("--plant {other}: not HOST:PORT"))?,
+                )),
+                None => bail!("--plant {other}: expected `shm` or `udp://HOST:PORT`"),
+            },
+        }
+    }
+
+    pub fn radio_addr(&self) -> Result<RadioAddr> {
+        let r = self.radio.as_str();
+        if let Some(addr) = r.strip_prefix("air://") {
+            return Ok(RadioAddr::Air(
+                addr.parse().with_context(|| format!("--radio {r}: not HOST:PORT"))?,
+            ));
+        }
+        if let Some(addr) = r.strip_prefix("multicast://") {
+            let group: SocketAddrV4 =
+                addr.parse().with_context(|| format!("--radio {r}: not GROUP:PORT"))?;
+            if !group.ip().is_multicast() {
+                bail!("--radio {r}: {} is not a multicast address", group.ip());
+            }
+            return Ok(RadioAddr::Multicast(group));
+        }
+        bail!("--radio {r}: expected `air://HOST:PORT` or `multicast://GROUP:PORT`")
+    }
+}
+
+pub fn run(args: Args) -> Result<()> {
+    if let Some(Sub::Keygen { file }) = args.command {
+        let key = net::generate_key()?;
+        net::write_key(&file, &key)?;
+        println!("wrote a new swarm key to {}", file.display());
+        return Ok(());
+    }
+    let fly = args.fly;
+    let Some(id) = fly.id else {
+        bail!("--id is required to fly (or use `payload keygen FILE`)");
+    };
+    if !(fly.speed.is_finite() && fly.speed > 0.0) {
+        bail!("--speed {}: must be a positive number", fly.speed);
+    }
+    let key = match (&fly.key, fly.no_key) {
+        (Some(path), _) => Some(net::read_key(path)?),
+        (None, true) => None,
+        (None, false) => bail!("no swarm key: give --key FILE (see `payload keygen`) or --no-key"),
+    };
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let span = tracing::info_span!("uav", id);
+    let _enter = span.enter();
+    if key.is_none() {
+        tracing::warn!("flying WITHOUT a swarm key: datagrams are unsigned and anyone on the network can command this UAV");
+    }
+    crate::driver::fly(id, &fly, key)
+}

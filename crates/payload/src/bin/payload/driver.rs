@@ -1,0 +1,185 @@
+//! The payload's main loop: it sleeps in the plant link until a state sample arrives (or the
+//! core's next deadline), then hands the core the sample and the datagrams that came meanwhile,
+//! and sends what the core wants sent.
+
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::Receiver;
+use std::time::Duration;
+
+use anyhow::{Context, Result};
+use link::PayloadLink;
+use payload::{Event, Payload, PayloadConfig, Transmit};
+use proto::{Message, Signer, Verifier};
+
+use crate::cli::FlyArgs;
+use crate::radio::{Inbound, Radio};
+
+/// The longest the loop sleeps, so a stop signal is seen promptly.
+const MAX_WAIT: Duration = Duration::from_millis(100);
+/// Own heartbeats come back on a LAN multicast group: remember what we sent to tell them from
+/// another board using our id.
+const OWN_ECHOES: usize = 16;
+
+struct Driver {
+    core: Payload,
+    link: Box<dyn PayloadLink>,
+    radio: Radio,
+    inbox: Receiver<Inbound>,
+    signer: Signer,
+    verifier: Verifier,
+    clock: net::SimClock,
+    sent_seqs: VecDeque<u64>,
+    command_seq: u64,
+    decisions_sent: u64,
+}
+
+/// Flies until SIGINT or SIGTERM.
+pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, Arc::clone(&stop)).context("signal handler")?;
+    }
+    let (radio, inbox) = Radio::open(args)?;
+    let link = crate::plant_link::open(&args.plant_addr()?, &args.namespace, id, key.clone())?;
+    let core = Payload::new(PayloadConfig::new(id))?;
+    let mut driver = Driver {
+        core,
+        link,
+        radio,
+        inbox,
+        signer: Signer::new(id, key.clone()),
+        verifier: Verifier::new(key, Default::default()),
+        clock: net::SimClock::new(args.speed),
+        sent_seqs: VecDeque::with_capacity(OWN_ECHOES),
+        command_seq: 0,
+        decisions_sent: 0,
+    };
+    tracing::info!("payload up");
+    while !stop.load(Ordering::Relaxed) {
+        driver.turn()?;
+    }
+    tracing::info!(counters = ?driver.core.counters(), "payload stopping");
+    if let Some(path) = &args.counters_out {
+        let counters = serde_json::json!({
+            "id": id,
+            "counters": driver.core.counters(),
+            "decisions_sent": driver.decisions_sent,
+            "link": format!("{:?}", driver.link.stats()),
+        });
+        std::fs::write(path, serde_json::to_vec_pretty(&counters)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+impl Driver {
+    /// One wake-up of the loop.
+    fn turn(&mut self) -> Result<()> {
+        let until_deadline = (self.core.poll_timeout() - self.clock.now_s()).max(0.0);
+        let wait = self.clock.wall_for(until_deadline).min(MAX_WAIT);
+        let sample = match self.link.wait_state(wait) {
+            Ok(s) => s,
+            Err(e) => {
+                tracing::warn!(error = %e, "plant link");
+                None
+            }
+        };
+        self.drain_inbox();
+        match sample {
+            Some(s) => {
+                self.clock.observe(s.t_s);
+                let sample = proto::plant_to_uav::StateSample {
+                    t_s: s.t_s,
+                    position: s.position,
+                    velocity: s.velocity,
+                };
+                self.core.handle_state(s.t_s, sample);
+            }
+            None if self.clock.started() => self.core.handle_timeout(self.clock.now_s()),
+            None => {}
+        }
+        self.flush()
+    }
+
+    fn drain_inbox(&mut self) {
+        let now_s = self.clock.now_s();
+        while let Ok(inbound) = self.inbox.try_recv() {
+            let (Inbound::Radio(bytes) | Inbound::Gcs(bytes)) = &inbound;
+            match self.verifier.open(net::wall_us(), bytes) {
+                Ok((header, Message::Heartbeat(hb))) => {
+                    let own_echo = header.sender == self.core.id()
+                        && self.sent_seqs.contains(&header.seq);
+                    if !own_echo {
+                        self.core.handle_heartbeat(now_s, header.sender, &hb);
+                    }
+                }
+                Ok((_, Message::Gcs(command))) => self.core.handle_gcs(now_s, &command),
+                Ok((header, other)) => {
+                    tracing::debug!(sender = header.sender, kind = ?other.kind(), "ignored")
+                }
+                Err(reject) => tracing::warn!(%reject, "datagram rejected"),
+            }
+        }
+        self.core.set_rejections(*self.verifier.counters());
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        let now_us = net::wall_us();
+        while let Some(tx) = self.core.poll_transmit() {
+            match tx {
+                Transmit::Command(c) => {
+                    self.command_seq += 1;
+                    let command = link::VelocityCommand {
+                        t_s: c.t_s,
+                        velocity: c.velocity,
+                        seq: self.command_seq,
+                    };
+                    if let Err(e) = self.link.send_command(&command) {
+                        tracing::warn!(error = %e, "velocity command not sent");
+                    }
+                }
+                Transmit::Heartbeat(hb) => {
+                    let seq = self.signer.next_seq();
+                    let bytes = self.signer.seal(now_us, &Message::Heartbeat(hb))?;
+                    if self.sent_seqs.len() == OWN_ECHOES {
+                        self.sent_seqs.pop_front();
+                    }
+                    self.sent_seqs.push_back(seq);
+                    self.radio.send_heartbeat(&bytes);
+                }
+                Transmit::Status(status) => {
+                    let bytes = self.signer.seal(now_us, &Message::Status(status))?;
+                    self.radio.send_status(&bytes);
+                }
+            }
+        }
+        while let Some(event) = self.core.poll_event() {
+            match event {
+                Event::Decision { t_s, decision } => {
+                    let trace = proto::uav_to_recorder::DecisionTrace {
+                        t_s,
+                        json: serde_json::to_string(&decision)?,
+                    };
+                    let bytes = self.signer.seal(now_us, &Message::Decision(trace))?;
+                    self.radio.send_decision(&bytes);
+                    self.decisions_sent += 1;
+                }
+                Event::ModeChanged { t_s, from, to } => {
+                    tracing::info!(t_s, ?from, ?to, "mode")
+                }
+                Event::DuplicateId { t_s, sender } => tracing::error!(
+                    t_s,
+                    sender,
+                    "ANOTHER BOARD IS USING THIS UAV'S ID: flying on own data"
+                ),
+                Event::MissionRejected { mission_id, reason } => {
+                    tracing::error!(mission_id, %reason, "mission refused")
+                }
+                other => tracing::info!(event = ?other, "payload"),
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,116 @@
+//! The payload's UDP sockets: the radio (mesh heartbeats), the GCS downlink, the uplink to the
+//! GCS and recorder. Receiving runs in one thread per socket that hands datagrams to the main
+//! loop, which handles them at its next wake-up (at the latest the next plant sample).
+
+use std::net::{SocketAddr, SocketAddrV4, UdpSocket};
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::thread;
+
+use anyhow::{Context, Result};
+
+use crate::cli::{FlyArgs, RadioAddr};
+
+/// A datagram for the main loop.
+pub enum Inbound {
+    /// From the mesh (a neighbour's heartbeat, through the air or the LAN).
+    Radio(Vec<u8>),
+    /// From the GCS downlink group.
+    Gcs(Vec<u8>),
+}
+
+/// The sending side of the payload's sockets.
+pub struct Radio {
+    mesh: UdpSocket,
+    mesh_dest: SocketAddr,
+    uplink_socket: UdpSocket,
+    uplink: SocketAddrV4,
+    recorder: Option<SocketAddr>,
+}
+
+impl Radio {
+    /// Opens every socket and starts the receiving threads.
+    pub fn open(args: &FlyArgs) -> Result<(Self, Receiver<Inbound>)> {
+        let (tx, rx) = channel();
+        let (mesh, mesh_rx, mesh_dest) = match args.radio_addr()? {
+            RadioAddr::Air(air) => {
+                let s = net::unicast(SocketAddr::from((args.interface, 0)))
+                    .context("radio socket")?;
+                let r = s.try_clone()?;
+                (s, r, air)
+            }
+            RadioAddr::Multicast(group) => {
+                let r = net::multicast_receiver(group, args.interface)
+                    .with_context(|| format!("joining the mesh group {group}"))?;
+                let s = net::multicast_sender(args.interface).context("mesh sender")?;
+                (s, r, SocketAddr::V4(group))
+            }
+        };
+        spawn_receiver("radio", mesh_rx, tx.clone(), Inbound::Radio)?;
+        let downlink = net::multicast_receiver(args.downlink, args.interface)
+            .with_context(|| format!("joining the GCS group {}", args.downlink))?;
+        spawn_receiver("downlink", downlink, tx, Inbound::Gcs)?;
+        let uplink_socket = net::multicast_sender(args.interface).context("uplink socket")?;
+        Ok((
+            Self {
+                mesh,
+                mesh_dest,
+                uplink_socket,
+                uplink: args.uplink,
+                recorder: args.recorder,
+            },
+            rx,
+        ))
+    }
+
+    /// A heartbeat to the mesh; a copy goes up to the GCS and the recorder.
+    pub fn send_heartbeat(&self, bytes: &[u8]) {
+        send(&self.mesh, bytes, self.mesh_dest);
+        send(&self.uplink_socket, bytes, SocketAddr::V4(self.uplink));
+    }
+
+    /// A status report to the GCS and the recorder.
+    pub fn send_status(&self, bytes: &[u8]) {
+        send(&self.uplink_socket, bytes, SocketAddr::V4(self.uplink));
+    }
+
+    /// An avoidance decision trace to the recorder, if there is one.
+    pub fn send_decision(&self, bytes: &[u8]) {
+        if let Some(r) = self.recorder {
+            send(&self.mesh, bytes, r);
+        }
+    }
+}
+
+fn send(socket: &UdpSocket, bytes: &[u8], to: SocketAddr) {
+    if let Err(e) = socket.send_to(bytes, to) {
+        tracing::warn!(%to, error = %e, "send failed");
+    }
+}
+
+fn spawn_receiver(
+    name: &'static str,
+    socket: UdpSocket,
+    tx: Sender<Inbound>,
+    wrap: fn(Vec<u8>) -> Inbound,
+) -> Result<()> {
+    thread::Builder::new()
+        .name(name.into())
+        .spawn(move || {
+            let mut buf = vec![0u8; net::MAX_DATAGRAM];
+            loop {
+                match socket.recv_from(&mut buf) {
+                    Ok((n, _)) => {
+                        if tx.send(wrap(buf[..n].to_vec())).is_err() {
+                            return; // the main loop ended
+                        }
+                    }
+                    Err(e) => {
+                        tracing::error!(socket = name, error = %e, "receive failed");
+                        return;
+                    }
+                }
+            }
+        })
+        .context("spawning a receiver thread")?;
+    Ok(())
+}

@@ -1,0 +1,561 @@
+//! The payload state machine: handed the time and its inputs, it hands back what to send.
+
+use std::collections::VecDeque;
+
+use glam::{DVec2, DVec3};
+use proto::gcs_to_uav::{Command, GcsCommand, Target};
+use proto::plant_to_uav::StateSample;
+use proto::uav_to_gcs::{PayloadCounters, UavStatus};
+use proto::uav_to_plant::VelocityCommand;
+use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
+use proto::RejectCounters;
+
+use crate::config::{GcsSilencePolicy, PayloadConfig};
+use crate::guidance;
+use crate::mission::{Mission, Rates};
+use crate::output::{Event, Transmit};
+
+/// Loop settings used until the GCS sends a mission (the paper's HIL values).
+const DEFAULT_RATES: Rates = Rates {
+    command_hz: 4.0,
+    heartbeat_hz: 1.0,
+};
+const DEFAULT_CRUISE_ALTITUDE_M: f64 = 60.0;
+const DEFAULT_CLIMB_RATE_MPS: f64 = 2.0;
+const DEFAULT_HEARTBEAT_MAX_AGE_S: f64 = 3.0;
+const DEFAULT_GCS_SILENCE_S: f64 = 30.0;
+/// Landing aims a little below ground so the plant's ground clamp ends the descent briskly.
+const TOUCHDOWN_TARGET_Z: f64 = -0.5;
+
+/// Why a payload could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum PayloadError {
+    /// The heartbeat fusion rejected its configuration.
+    #[error("heartbeat fusion: {0}")]
+    Fusion(#[from] mesh::ConfigError),
+}
+
+/// One UAV's payload software, sans IO (see the crate docs).
+pub struct Payload {
+    config: PayloadConfig,
+    mode: UavMode,
+    /// Where Hold and Failsafe go back to.
+    resume_mode: UavMode,
+    mission: Option<Mission>,
+    default_avoid: avoid::Params,
+    no_obstacles: avoid::Obstacles,
+    fusion: mesh::Fusion,
+    state: Option<StateSample>,
+    state_received_s: f64,
+    hold_point: DVec3,
+    land_point: DVec2,
+    next_command_s: f64,
+    next_heartbeat_s: f64,
+    last_gcs_s: Option<f64>,
+    gcs_silent: bool,
+    last_command_seq: Option<u32>,
+    duplicate_id_seen: bool,
+    last_decision_mode: Option<avoid::DecisionMode>,
+    counters: PayloadCounters,
+    transmits: VecDeque<Transmit>,
+    events: VecDeque<Event>,
+}
+
+impl Payload {
+    /// A payload on the ground with no mission yet.
+    pub fn new(config: PayloadConfig) -> Result<Self, PayloadError> {
+        let fusion = mesh::Fusion::new(
+            config.id,
+            mesh::FusionConfig {
+                max_age_s: DEFAULT_HEARTBEAT_MAX_AGE_S,
+                interval_s: 1.0 / DEFAULT_RATES.heartbeat_hz,
+            },
+        )?;
+        // Spread the heartbeats of a swarm over the interval instead of all at t = k s.
+        let phase = f64::from(config.id % 10) / 10.0 / DEFAULT_RATES.heartbeat_hz;
+        Ok(Self {
+            config,
+            mode: UavMode::Ground,
+            resume_mode: UavMode::Ground,
+            mission: None,
+            default_avoid: avoid::Params::default(),
+            no_obstacles: avoid::Obstacles::empty(),
+            fusion,
+            state: None,
+            state_received_s: 0.0,
+            hold_point: DVec3::ZERO,
+            land_point: DVec2::ZERO,
+            next_command_s: 0.0,
+            next_heartbeat_s: phase,
+            last_gcs_s: None,
+            gcs_silent: false,
+            last_command_seq: None,
+            duplicate_id_seen: false,
+            last_decision_mode: None,
+            counters: PayloadCounters::default(),
+            transmits: VecDeque::new(),
+            events: VecDeque::new(),
+        })
+    }
+
+    /// This UAV's id.
+    pub fn id(&self) -> u32 {
+        self.config.id
+    }
+
+    /// The flight mode now.
+    pub fn mode(&self) -> UavMode {
+        self.mode
+    }
+
+    /// The mission in force, if the GCS sent one.
+    pub fn mission(&self) -> Option<&Mission> {
+        self.mission.as_ref()
+    }
+
+    /// The heartbeat fusion (neighbour table).
+    pub fn fusion(&self) -> &mesh::Fusion {
+        &self.fusion
+    }
+
+    /// The driver's datagram rejections, reported in the status.
+    pub fn set_rejections(&mut self, rejected: RejectCounters) {
+        self.counters.rejected = rejected;
+    }
+
+    /// Counters of what this payload sent and received.
+    pub fn counters(&self) -> &PayloadCounters {
+        &self.counters
+    }
+
+    /// A state sample from the plant (sim time `now_s`, normally `sample.t_s`).
+    pub fn handle_state(&mut self, now_s: f64, sample: StateSample) {
+        self.counters.states_received += 1;
+        if self.state.is_none() {
+            self.hold_point = DVec3::from(sample.position);
+            self.land_point = self.hold_point.truncate();
+        }
+        self.state = Some(sample);
+        self.state_received_s = now_s;
+        if self.mode == UavMode::Failsafe {
+            let back = self.resume_mode;
+            self.set_mode(now_s, back);
+        }
+        self.progress(now_s);
+        self.tick(now_s);
+    }
+
+    /// An authenticated heartbeat datagram from `sender`.
+    pub fn handle_heartbeat(&mut self, now_s: f64, sender: u32, heartbeat: &Heartbeat) {
+        self.counters.heartbeats_received += 1;
+        let report = self.fusion.receive(now_s, sender, &heartbeat.entries);
+        if report.conflict.is_some() {
+            self.counters.duplicate_id_events += 1;
+            self.duplicate_id_seen = true;
+            self.events.push_back(Event::DuplicateId { t_s: now_s, sender });
+        }
+        self.tick(now_s);
+    }
+
+    /// An authenticated command from the GCS.
+    pub fn handle_gcs(&mut self, now_s: f64, command: &GcsCommand) {
+        let addressed = match &command.target {
+            Target::All => true,
+            Target::Ids(ids) => ids.contains(&self.config.id),
+        };
+        if !addressed {
+            return;
+        }
+        self.counters.commands_received += 1;
+        self.last_gcs_s = Some(now_s);
+        self.gcs_silent = false;
+        // The GCS repeats a command until it sees it took effect: a repeat is a no-op.
+        if self.last_command_seq == Some(command.command_seq) {
+            return;
+        }
+        self.last_command_seq = Some(command.command_seq);
+        self.apply(now_s, command);
+        self.tick(now_s);
+    }
+
+    /// Time passed with no input (the driver calls this at [`Payload::poll_timeout`]).
+    pub fn handle_timeout(&mut self, now_s: f64) {
+        self.check_plant(now_s);
+        self.check_gcs(now_s);
+        self.tick(now_s);
+    }
+
+    /// The sim time at which [`Payload::handle_timeout`] must be called at the latest.
+    pub fn poll_timeout(&self) -> f64 {
+        let stale = self.state_received_s + self.config.plant_stale_s;
+        self.next_command_s.min(self.next_heartbeat_s).min(stale)
+    }
+
+    /// The next datagram to send.
+    pub fn poll_transmit(&mut self) -> Option<Transmit> {
+        self.transmits.pop_front()
+    }
+
+    /// The next event.
+    pub fn poll_event(&mut self) -> Option<Event> {
+        self.events.pop_front()
+    }
+
+    fn rates(&self) -> Rates {
+        self.mission.as_ref().map_or(DEFAULT_RATES, Mission::rates)
+    }
+
+    fn cruise_altitude(&self) -> f64 {
+        self.mission
+            .as_ref()
+            .map_or(DEFAULT_CRUISE_ALTITUDE_M, |m| m.params.cruise_altitude_m)
+    }
+
+    fn climb_rate(&self) -> f64 {
+        self.mission
+            .as_ref()
+            .map_or(DEFAULT_CLIMB_RATE_MPS, |m| m.params.climb_rate_mps)
+    }
+
+    fn avoid_params(&self) -> &avoid::Params {
+        self.mission.as_ref().map_or(&self.default_avoid, |m| &m.avoid)
+    }
+
+    fn position(&self) -> DVec3 {
+        self.state
+            .as_ref()
+            .map_or(DVec3::ZERO, |s| DVec3::from(s.position))
+    }
+
+    fn airborne(&self) -> bool {
+        self.position().z > self.config.ground_height_m
+    }
+
+    fn at_altitude(&self) -> bool {
+        (self.position().z - self.cruise_altitude()).abs() <= self.config.altitude_tolerance_m
+    }
+
+    fn set_mode(&mut self, t_s: f64, to: UavMode) {
+        if to != self.mode {
+            self.events.push_back(Event::ModeChanged {
+                t_s,
+                from: self.mode,
+                to,
+            });
+            self.mode = to;
+        }
+    }
+
+    /// Enters Hold or Failsafe, remembering the mode to go back to.
+    fn suspend(&mut self, t_s: f64, to: UavMode) {
+        if !matches!(self.mode, UavMode::Hold | UavMode::Failsafe) {
+            self.resume_mode = self.mode;
+        }
+        self.hold_point = self.position();
+        self.set_mode(t_s, to);
+    }
+
+    fn apply(&mut self, now_s: f64, command: &GcsCommand) {
+        use UavMode as M;
+        let ignore = |this: &mut Self, reason| {
+            this.events.push_back(Event::CommandIgnored {
+                command_seq: command.command_seq,
+                reason,
+            })
+        };
+        match &command.command {
+            Command::Params(params) => {
+                let mission_id = params.mission_id;
+                if params.uav_id != self.config.id {
+                    return ignore(self, "mission is for another UAV");
+                }
+                match Mission::new(params.clone()) {
+                    Ok(mission) => {
+                        let fusion = mesh::FusionConfig {
+                            max_age_s: mission.params.heartbeat_max_age_s,
+                            interval_s: 1.0 / mission.params.heartbeat_hz,
+                        };
+                        if let Err(e) = self.fusion.set_config(fusion) {
+                            self.events.push_back(Event::MissionRejected {
+                                mission_id,
+                                reason: format!("heartbeat fusion: {e}"),
+                            });
+                            return;
+                        }
+                        self.land_point = mission.launch_point;
+                        self.mission = Some(mission);
+                        self.events.push_back(Event::MissionAccepted { mission_id });
+                    }
+                    Err(e) => self.events.push_back(Event::MissionRejected {
+                        mission_id,
+                        reason: e.to_string(),
+                    }),
+                }
+            }
+            Command::Launch => match self.mode {
+                M::Ground | M::Landed => {
+                    self.hold_point = self.position();
+                    self.set_mode(now_s, M::Launch);
+                }
+                _ => ignore(self, "launch: already airborne"),
+            },
+            Command::StartMission => match (self.mode, self.mission.is_some()) {
+                (_, false) => ignore(self, "start mission: no mission received"),
+                (M::Launch | M::Hold | M::Mission, true) => self.set_mode(now_s, M::Mission),
+                _ => ignore(self, "start mission: not airborne"),
+            },
+            Command::Recover => match self.mode {
+                M::Launch | M::Mission | M::Hold => self.set_mode(now_s, M::Recover),
+                _ => ignore(self, "recover: not flying"),
+            },
+            Command::Land => {
+                if self.airborne() {
+                    self.land_point = self.position().truncate();
+                    self.set_mode(now_s, M::Land);
+                } else {
+                    ignore(self, "land: on the ground")
+                }
+            }
+            Command::Hold => match self.mode {
+                M::Launch | M::Mission | M::Recover | M::Land => self.suspend(now_s, M::Hold),
+                _ => ignore(self, "hold: not flying"),
+            },
+            Command::Resume => match self.mode {
+                M::Hold => {
+                    let back = self.resume_mode;
+                    self.set_mode(now_s, back)
+                }
+                _ => ignore(self, "resume: not holding"),
+            },
+        }
+    }
+
+    /// Mode transitions that follow from where the UAV is.
+    fn progress(&mut self, now_s: f64) {
+        let position = self.position();
+        let radius = self.config.arrival_radius_m;
+        match self.mode {
+            UavMode::Mission => {
+                let Some(mission) = self.mission.as_mut() else {
+                    return;
+                };
+                if mission.route.update(position.truncate(), radius) {
+                    let done = mission.route.cycles_done();
+                    self.events.push_back(Event::PatrolCycle { t_s: now_s, done });
+                }
+            }
+            UavMode::Recover => {
+                let home = self.land_point;
+                if position.truncate().distance(home) <= radius {
+                    self.set_mode(now_s, UavMode::Land);
+                }
+            }
+            UavMode::Land if position.z <= self.config.ground_height_m => {
+                self.set_mode(now_s, UavMode::Landed);
+            }
+            _ => {}
+        }
+    }
+
+    fn check_plant(&mut self, now_s: f64) {
+        let stale = now_s - self.state_received_s > self.config.plant_stale_s;
+        if stale && self.state.is_some() && self.mode != UavMode::Failsafe {
+            self.events.push_back(Event::PlantStale { t_s: now_s });
+            self.suspend(now_s, UavMode::Failsafe);
+        }
+    }
+
+    fn check_gcs(&mut self, now_s: f64) {
+        let limit = self
+            .mission
+            .as_ref()
+            .map_or(DEFAULT_GCS_SILENCE_S, |m| m.params.gcs_silence_s);
+        let Some(last) = self.last_gcs_s else { return };
+        if self.gcs_silent || now_s - last <= limit {
+            return;
+        }
+        self.gcs_silent = true;
+        self.events.push_back(Event::GcsSilent { t_s: now_s });
+        let flying = matches!(self.mode, UavMode::Launch | UavMode::Mission);
+        match self.config.gcs_silence {
+            GcsSilencePolicy::Continue => {}
+            GcsSilencePolicy::Hold if flying => self.suspend(now_s, UavMode::Hold),
+            GcsSilencePolicy::Recover if flying => self.set_mode(now_s, UavMode::Recover),
+            _ => {}
+        }
+    }
+
+    fn tick(&mut self, now_s: f64) {
+        let rates = self.rates();
+        if now_s >= self.next_command_s {
+            self.next_command_s = next_deadline(self.next_command_s, now_s, rates.command_hz);
+            let velocity = self.command(now_s);
+            self.counters.commands_sent += 1;
+            self.transmits.push_back(Transmit::Command(VelocityCommand {
+                t_s: now_s,
+                velocity: velocity.to_array(),
+            }));
+        }
+        if now_s >= self.next_heartbeat_s {
+            self.next_heartbeat_s = next_deadline(self.next_heartbeat_s, now_s, rates.heartbeat_hz);
+            self.heartbeat(now_s);
+        }
+    }
+
+    /// The velocity command: guidance for the phase, then the avoidance while airborne.
+    fn command(&mut self, now_s: f64) -> DVec3 {
+        let Some(state) = self.state.as_ref() else {
+            return DVec3::ZERO;
+        };
+        let position = DVec3::from(state.position);
+        let velocity = DVec3::from(state.velocity);
+        let max_speed = self.avoid_params().max_speed_mps;
+        let (climb, cruise, gains) = (self.climb_rate(), self.cruise_altitude(), self.config.gains);
+        let desired = match self.mode {
+            UavMode::Ground | UavMode::Landed | UavMode::Failsafe => return DVec3::ZERO,
+            UavMode::Launch => {
+                let hold = self.hold_point.truncate();
+                guidance::fly_to(position, hold, cruise, max_speed, climb, gains)
+            }
+            UavMode::Mission => {
+                let target = self
+                    .mission
+                    .as_ref()
+                    .map_or(self.hold_point.truncate(), |m| m.route.target());
+                guidance::fly_to(position, target, cruise, max_speed, climb, gains)
+            }
+            UavMode::Recover => {
+                guidance::fly_to(position, self.land_point, cruise, max_speed, climb, gains)
+            }
+            UavMode::Hold => {
+                let h = self.hold_point;
+                guidance::fly_to(position, h.truncate(), h.z, max_speed, climb, gains)
+            }
+            UavMode::Land => guidance::fly_to(
+                position,
+                self.land_point,
+                TOUCHDOWN_TARGET_Z,
+                max_speed,
+                climb,
+                gains,
+            ),
+        };
+        if !self.airborne() {
+            return desired;
+        }
+        let own = avoid::Agent {
+            id: self.config.id,
+            position,
+            velocity,
+            priority: self.priority(),
+        };
+        let neighbours: Vec<avoid::Neighbour> = self
+            .fusion
+            .neighbours(now_s)
+            .map(|(e, age_s)| avoid::Neighbour {
+                id: e.id,
+                position: DVec3::from(e.position),
+                velocity: DVec3::from(e.velocity),
+                priority: e.priority,
+                age_s,
+            })
+            .collect();
+        let obstacles = self
+            .mission
+            .as_ref()
+            .map_or(&self.no_obstacles, |m| &m.obstacles);
+        let decision = avoid::decide(self.avoid_params(), &own, desired, &neighbours, obstacles);
+        let chosen = decision.chosen;
+        self.last_decision_mode = Some(decision.mode);
+        self.events.push_back(Event::Decision {
+            t_s: now_s,
+            decision: Box::new(decision),
+        });
+        chosen
+    }
+
+    fn priority(&self) -> u8 {
+        self.mission
+            .as_ref()
+            .map_or(self.config.priority, |m| m.params.priority)
+    }
+
+    fn status_bits(&self) -> u32 {
+        let mut bits = 0;
+        if self.mode == UavMode::Failsafe {
+            bits |= status::PLANT_STALE;
+        }
+        if self.duplicate_id_seen {
+            bits |= status::DUPLICATE_ID;
+        }
+        if self.gcs_silent {
+            bits |= status::GCS_SILENT;
+        }
+        match self.last_decision_mode {
+            Some(avoid::DecisionMode::NoAdmissibleVelocity) => {
+                bits |= status::NO_ADMISSIBLE_VELOCITY
+            }
+            Some(avoid::DecisionMode::Separating) => bits |= status::SEPARATING,
+            _ => {}
+        }
+        bits
+    }
+
+    fn heartbeat(&mut self, now_s: f64) {
+        let Some(state) = self.state.clone() else {
+            return; // nothing to say about ourselves before the first state sample
+        };
+        let (target_id, cost) = match &self.mission {
+            Some(m) => {
+                let target = m.route.target();
+                let distance = DVec3::from(state.position).truncate().distance(target);
+                (m.route.index() as u32 + 1, distance as f32)
+            }
+            None => (0, 0.0),
+        };
+        self.fusion.update_own(Entry {
+            id: self.config.id,
+            valency: 0,
+            total_known: 0,
+            position: state.position,
+            velocity: state.velocity,
+            gps_time_s: state.t_s,
+            mode: self.mode,
+            replacement_id: 0,
+            target_id,
+            want_target_id: target_id,
+            cost,
+            status: self.status_bits(),
+            priority: self.priority(),
+        });
+        self.fusion.end_interval(now_s);
+        let entries = self.fusion.heartbeat(self.config.heartbeat_max_entries);
+        self.counters.heartbeats_sent += 1;
+        self.transmits
+            .push_back(Transmit::Heartbeat(Heartbeat { entries }));
+        self.transmits.push_back(Transmit::Status(self.status()));
+    }
+
+    /// The status report for the GCS.
+    pub fn status(&self) -> UavStatus {
+        let (mission_id, cycles) = self
+            .mission
+            .as_ref()
+            .map_or((0, 0), |m| (m.params.mission_id, m.route.cycles_done()));
+        UavStatus {
+            mode: self.mode,
+            mission_id,
+            last_command_seq: self.last_command_seq.unwrap_or(0),
+            patrol_cycles_done: cycles,
+            at_altitude: self.at_altitude(),
+            counters: self.counters,
+        }
+    }
+}
+
+/// The next deadline of a periodic loop: one period on, or one period from now if it fell behind.
+fn next_deadline(previous: f64, now_s: f64, hz: f64) -> f64 {
+    let period = 1.0 / hz;
+    let next = previous + period;
+    if next <= now_s { now_s + period } else { next }
+}

@@ -1,0 +1,78 @@
+//! What the payload core hands back to its driver: datagrams to send and events to record.
+
+use proto::uav_to_uav::UavMode;
+
+/// Something for the driver to send.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Transmit {
+    /// Velocity command for the plant (over the plant link).
+    Command(proto::uav_to_plant::VelocityCommand),
+    /// Fused heartbeat for the mesh (over the radio).
+    Heartbeat(proto::uav_to_uav::Heartbeat),
+    /// Status for the GCS and the recorder.
+    Status(proto::uav_to_gcs::UavStatus),
+}
+
+/// Something that happened, for logs and the recorder.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Event {
+    /// One avoidance decision (made at every command tick while airborne).
+    Decision {
+        /// Sim time of the decision.
+        t_s: f64,
+        /// The trace of the decision.
+        decision: Box<avoid::Decision>,
+    },
+    /// The flight mode changed.
+    ModeChanged {
+        /// Sim time.
+        t_s: f64,
+        /// Mode before.
+        from: UavMode,
+        /// Mode after.
+        to: UavMode,
+    },
+    /// A mission from the GCS was accepted.
+    MissionAccepted {
+        /// Its id.
+        mission_id: u32,
+    },
+    /// A mission from the GCS was refused; the previous one stays.
+    MissionRejected {
+        /// Its id.
+        mission_id: u32,
+        /// Why.
+        reason: String,
+    },
+    /// A GCS command could not be applied in the current mode.
+    CommandIgnored {
+        /// The command's sequence number.
+        command_seq: u32,
+        /// Why.
+        reason: &'static str,
+    },
+    /// Another board sends heartbeats with this UAV's id: two boards share an id.
+    DuplicateId {
+        /// Sim time.
+        t_s: f64,
+        /// The header sender of the offending heartbeat.
+        sender: u32,
+    },
+    /// No plant state for too long: commanding zero velocity.
+    PlantStale {
+        /// Sim time.
+        t_s: f64,
+    },
+    /// The GCS has been silent longer than the mission allows.
+    GcsSilent {
+        /// Sim time.
+        t_s: f64,
+    },
+    /// A patrol cycle was completed.
+    PatrolCycle {
+        /// Sim time.
+        t_s: f64,
+        /// Cycles completed so far.
+        done: u32,
+    },
+}

@@ -1,0 +1,228 @@
+//! Receiving side: the [`Verifier`] checks tag, freshness and order, decodes, and counts rejections.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::envelope::{Header, decode_body, split};
+use crate::error::DecodeError;
+use crate::sign::Tagger;
+use crate::{Key, Kind, MAX_DATAGRAM, Message};
+
+/// Receiver settings.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct VerifyConfig {
+    /// Accept timestamps at most this far (either way) from the receiver's clock, µs.
+    pub window_us: u64,
+    /// Datagrams longer than this are `TooBig` (values above [`MAX_DATAGRAM`] act as it).
+    pub max_datagram: usize,
+}
+
+impl Default for VerifyConfig {
+    fn default() -> Self {
+        VerifyConfig {
+            window_us: 5_000_000,
+            max_datagram: MAX_DATAGRAM,
+        }
+    }
+}
+
+/// Why [`Verifier::open`] refused a datagram. Each reason has its own counter.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+pub enum Reject {
+    /// Not a swarm-hil datagram.
+    #[error("bad magic")]
+    BadMagic,
+    /// Another protocol version.
+    #[error("bad protocol version")]
+    BadVersion,
+    /// Longer than the configured maximum.
+    #[error("datagram too big")]
+    TooBig,
+    /// Signed, but the tag does not match (wrong key or altered bytes).
+    #[error("bad authentication tag")]
+    BadTag,
+    /// Unsigned while the receiver has a key.
+    #[error("unsigned datagram")]
+    Unsigned,
+    /// Timestamp not after the last accepted one of the same (sender, kind).
+    #[error("replayed or reordered datagram")]
+    Replay,
+    /// Timestamp further than the window from the receiver's clock.
+    #[error("stale timestamp")]
+    Stale,
+    /// Framing, body or validation error.
+    #[error("malformed datagram: {0}")]
+    Malformed(DecodeError),
+}
+
+impl Reject {
+    /// A short stable name of the reason (for logs and metrics).
+    pub fn reason(&self) -> &'static str {
+        match self {
+            Reject::BadMagic => "bad_magic",
+            Reject::BadVersion => "bad_version",
+            Reject::TooBig => "too_big",
+            Reject::BadTag => "bad_tag",
+            Reject::Unsigned => "unsigned",
+            Reject::Replay => "replay",
+            Reject::Stale => "stale",
+            Reject::Malformed(_) => "malformed",
+        }
+    }
+}
+
+impl From<DecodeError> for Reject {
+    fn from(e: DecodeError) -> Self {
+        match e {
+            DecodeError::BadMagic => Reject::BadMagic,
+            DecodeError::BadVersion { .. } => Reject::BadVersion,
+            DecodeError::TooBig { .. } => Reject::TooBig,
+            other => Reject::Malformed(other),
+        }
+    }
+}
+
+/// Rejected datagrams, by reason.
+#[derive(Default, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RejectCounters {
+    /// [`Reject::BadMagic`].
+    pub bad_magic: u64,
+    /// [`Reject::BadVersion`].
+    pub bad_version: u64,
+    /// [`Reject::TooBig`].
+    pub too_big: u64,
+    /// [`Reject::BadTag`].
+    pub bad_tag: u64,
+    /// [`Reject::Unsigned`].
+    pub unsigned: u64,
+    /// [`Reject::Replay`].
+    pub replay: u64,
+    /// [`Reject::Stale`].
+    pub stale: u64,
+    /// [`Reject::Malformed`].
+    pub malformed: u64,
+}
+
+impl RejectCounters {
+    /// Count one rejection.
+    pub fn count(&mut self, reject: &Reject) {
+        let c = match reject {
+            Reject::BadMagic => &mut self.bad_magic,
+            Reject::BadVersion => &mut self.bad_version,
+            Reject::TooBig => &mut self.too_big,
+            Reject::BadTag => &mut self.bad_tag,
+            Reject::Unsigned => &mut self.unsigned,
+            Reject::Replay => &mut self.replay,
+            Reject::Stale => &mut self.stale,
+            Reject::Malformed(_) => &mut self.malformed,
+        };
+        *c = c.saturating_add(1);
+    }
+
+    /// All rejections.
+    pub fn total(&self) -> u64 {
+        [
+            self.bad_magic,
+            self.bad_version,
+            self.too_big,
+            self.bad_tag,
+            self.unsigned,
+            self.replay,
+            self.stale,
+            self.malformed,
+        ]
+        .iter()
+        .fold(0u64, |a, b| a.saturating_add(*b))
+    }
+}
+
+/// Past this many (sender, kind) pairs, pairs whose last timestamp is outside the window are
+/// forgotten: any datagram at or before it would be `Stale` anyway, so this is safe as long as
+/// the receiver's clock does not go backwards.
+const PRUNE_AT: usize = 4096;
+
+/// Checks incoming datagrams of one receiver.
+///
+/// With a key: unsigned datagrams are `Unsigned`, and the tag is checked before the body is
+/// decoded. Without a key, nothing is authenticated: unsigned and signed datagrams are both
+/// accepted (the tag of a signed one cannot be checked and is ignored), but freshness and
+/// order are still enforced. Order is tracked per (sender, kind), so a status and a heartbeat
+/// taking different paths do not reject each other.
+pub struct Verifier {
+    tagger: Option<Tagger>,
+    config: VerifyConfig,
+    counters: RejectCounters,
+    last: BTreeMap<(u32, Kind), u64>,
+    prune_at: usize,
+}
+
+impl Verifier {
+    /// A receiver; `key: None` means unauthenticated operation (see the type's docs).
+    pub fn new(key: Option<Key>, config: VerifyConfig) -> Self {
+        Verifier {
+            tagger: key.as_ref().map(Tagger::new),
+            config,
+            counters: RejectCounters::default(),
+            last: BTreeMap::new(),
+            prune_at: PRUNE_AT,
+        }
+    }
+
+    /// Whether a key is configured.
+    pub fn has_key(&self) -> bool {
+        self.tagger.is_some()
+    }
+
+    /// Verify, decode and order-check a datagram received at `now_us`; every rejection is
+    /// counted. Only accepted datagrams advance the replay state.
+    pub fn open(&mut self, now_us: u64, bytes: &[u8]) -> Result<(Header, Message), Reject> {
+        let result = self.check(now_us, bytes);
+        if let Err(r) = &result {
+            self.counters.count(r);
+        }
+        result
+    }
+
+    /// Rejections so far.
+    pub fn counters(&self) -> &RejectCounters {
+        &self.counters
+    }
+
+    /// Timestamp of the last accepted datagram of this (sender, kind).
+    pub fn last_timestamp_us(&self, sender: u32, kind: Kind) -> Option<u64> {
+        self.last.get(&(sender, kind)).copied()
+    }
+
+    fn check(&mut self, now_us: u64, bytes: &[u8]) -> Result<(Header, Message), Reject> {
+        let frame = split(bytes, self.config.max_datagram.min(MAX_DATAGRAM))?;
+        let header = frame.header;
+        if let Some(tagger) = &self.tagger {
+            let tag = frame.tag.ok_or(Reject::Unsigned)?;
+            if !tagger.verify(frame.covered, tag) {
+                return Err(Reject::BadTag);
+            }
+        }
+        let msg = decode_body(&header, frame.body)?;
+        let key = (header.sender, header.kind);
+        if self
+            .last
+            .get(&key)
+            .is_some_and(|&last| header.timestamp_us <= last)
+        {
+            return Err(Reject::Replay);
+        }
+        if header.timestamp_us.abs_diff(now_us) > self.config.window_us {
+            return Err(Reject::Stale);
+        }
+        if self.last.len() >= self.prune_at {
+            let horizon = now_us.saturating_sub(self.config.window_us);
+            self.last.retain(|_, t| *t >= horizon);
+            // Doubling keeps pruning amortised O(1) when many pairs are live.
+            self.prune_at = (2 * self.last.len()).max(PRUNE_AT);
+        }
+        self.last.insert(key, header.timestamp_us);
+        Ok((header, msg))
+    }
+}

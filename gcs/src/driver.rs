@@ -1,0 +1,211 @@
+//! The GCS process: the timeline driven over UDP multicast, with the status view and typed
+//! commands.
+
+use std::io::{BufRead, IsTerminal};
+use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Sender, channel};
+use std::sync::Arc;
+use std::thread;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use proto::{Message, Signer, Verifier};
+
+use crate::timeline::{Phase, Timeline};
+use crate::view::SwarmView;
+use crate::{GCS_ID, manual, missions, timeline_config};
+
+/// Options of the `gcs` binary.
+#[derive(Debug, clap::Parser)]
+#[command(name = "gcs", version)]
+pub struct Args {
+    /// Scenario: a built-in name or a TOML file.
+    pub scenario: String,
+    /// GCS → UAV multicast group.
+    #[arg(long)]
+    pub downlink: SocketAddrV4,
+    /// UAV → GCS multicast group.
+    #[arg(long)]
+    pub uplink: SocketAddrV4,
+    /// Interface address of the groups.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub interface: Ipv4Addr,
+    /// Swarm key file.
+    #[arg(long, conflicts_with = "no_key")]
+    pub key: Option<PathBuf>,
+    /// Run without a key (nothing signed: anyone on the LAN can command the swarm).
+    #[arg(long)]
+    pub no_key: bool,
+    /// Sim-time speed of the run.
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f64,
+    /// Give up when sim time passes this (default: the scenario's duration).
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// Write the final counters and statuses as JSON here on exit.
+    #[arg(long)]
+    pub counters_out: Option<PathBuf>,
+}
+
+enum Inbound {
+    Datagram(Vec<u8>),
+    Typed(String),
+}
+
+/// Runs the GCS; `Ok(true)` when every UAV landed.
+pub fn run(args: Args, scenario: scenario::Scenario, key: Option<proto::Key>, stop: Arc<AtomicBool>) -> Result<bool> {
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        bail!("--speed {}: must be a positive number", args.speed);
+    }
+    let duration = args.duration_s.unwrap_or(scenario.duration_s);
+    let (tx, inbox) = channel();
+    let uplink = net::multicast_receiver(args.uplink, args.interface)
+        .with_context(|| format!("joining the uplink group {}", args.uplink))?;
+    spawn_receiver(uplink, tx.clone())?;
+    let interactive = std::io::stdin().is_terminal();
+    if interactive {
+        spawn_stdin(tx)?;
+    }
+    let downlink = net::multicast_sender(args.interface).context("downlink socket")?;
+    let mut gcs = Gcs {
+        timeline: Timeline::new(timeline_config(&scenario), missions(&scenario, 1), 0.0),
+        view: SwarmView::default(),
+        clock: net::SimClock::new(args.speed),
+        signer: Signer::new(GCS_ID, key.clone()),
+        verifier: Verifier::new(key, Default::default()),
+        downlink,
+        group: args.downlink,
+        sent: 0,
+    };
+    let on_terminal = std::io::stdout().is_terminal();
+    let mut last_render = Instant::now();
+    loop {
+        if stop.load(Ordering::Relaxed) {
+            tracing::warn!("stopped before every UAV landed");
+            break;
+        }
+        let now_s = gcs.clock.now_s();
+        let wait = gcs.clock.wall_for(gcs.timeline.poll_timeout() - now_s).min(Duration::from_millis(100));
+        match inbox.recv_timeout(wait) {
+            Ok(Inbound::Datagram(bytes)) => gcs.receive(&bytes),
+            Ok(Inbound::Typed(line)) => match manual::parse(&line) {
+                Ok((target, command)) => gcs.timeline.manual(target, command),
+                Err(e) => eprintln!("gcs: {e}"),
+            },
+            Err(_) => {}
+        }
+        let now_s = gcs.clock.now_s();
+        gcs.timeline.handle_timeout(now_s);
+        gcs.flush()?;
+        while let Some(event) = gcs.timeline.poll_event() {
+            tracing::info!(t_s = now_s, ?event, "gcs");
+            if !on_terminal {
+                println!("t={now_s:.1}s {event:?}");
+            }
+        }
+        if on_terminal && last_render.elapsed() >= Duration::from_secs(1) {
+            last_render = Instant::now();
+            print!("{}", gcs.view.render(now_s, &gcs.timeline));
+        }
+        if gcs.timeline.phase() == Phase::Done {
+            break;
+        }
+        if now_s > duration {
+            tracing::error!(t_s = now_s, "scenario time ran out before every UAV landed");
+            break;
+        }
+    }
+    let landed = gcs.timeline.all_landed();
+    if let Some(path) = &args.counters_out {
+        let statuses: Vec<_> = gcs
+            .timeline
+            .statuses()
+            .map(|(id, s, lost)| serde_json::json!({ "id": id, "status": s, "lost": lost }))
+            .collect();
+        let report = serde_json::json!({
+            "commands_sent": gcs.sent,
+            "phase": format!("{:?}", gcs.timeline.phase()),
+            "rejected": gcs.verifier.counters(),
+            "uavs": statuses,
+            "lost": gcs.timeline.lost(),
+        });
+        std::fs::write(path, serde_json::to_vec_pretty(&report)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if !landed {
+        let lost = gcs.timeline.lost();
+        eprintln!(
+            "gcs: not every UAV landed (phase {:?}{})",
+            gcs.timeline.phase(),
+            if lost.is_empty() { String::new() } else { format!(", lost: {lost:?}") }
+        );
+    }
+    Ok(landed)
+}
+
+struct Gcs {
+    timeline: Timeline,
+    view: SwarmView,
+    clock: net::SimClock,
+    signer: Signer,
+    verifier: Verifier,
+    downlink: UdpSocket,
+    group: SocketAddrV4,
+    sent: u64,
+}
+
+impl Gcs {
+    fn receive(&mut self, bytes: &[u8]) {
+        match self.verifier.open(net::wall_us(), bytes) {
+            Ok((header, Message::Status(status))) => {
+                let now_s = self.clock.now_s();
+                self.timeline.handle_status(now_s, header.sender, &status);
+            }
+            Ok((_, Message::Heartbeat(hb))) => {
+                if let Some(own) = hb.entries.first() {
+                    // The swarm's GPS time is the GCS's sim time.
+                    self.clock.observe(own.gps_time_s);
+                    self.view.observe(self.clock.now_s(), own);
+                }
+            }
+            Ok(_) => {}
+            Err(reject) => tracing::warn!(%reject, "datagram rejected"),
+        }
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        while let Some(command) = self.timeline.poll_transmit() {
+            let bytes = self.signer.seal(net::wall_us(), &Message::Gcs(command))?;
+            self.sent += 1;
+            if let Err(e) = self.downlink.send_to(&bytes, SocketAddr::V4(self.group)) {
+                tracing::warn!(error = %e, "command not sent");
+            }
+        }
+        Ok(())
+    }
+}
+
+fn spawn_receiver(socket: UdpSocket, tx: Sender<Inbound>) -> Result<()> {
+    thread::Builder::new().name("uplink".into()).spawn(move || {
+        let mut buf = vec![0u8; net::MAX_DATAGRAM];
+        while let Ok((n, _)) = socket.recv_from(&mut buf) {
+            if tx.send(Inbound::Datagram(buf[..n].to_vec())).is_err() {
+                return;
+            }
+        }
+    })?;
+    Ok(())
+}
+
+fn spawn_stdin(tx: Sender<Inbound>) -> Result<()> {
+    thread::Builder::new().name("stdin".into()).spawn(move || {
+        for line in std::io::stdin().lock().lines().map_while(Result::ok) {
+            if tx.send(Inbound::Typed(line)).is_err() {
+                return;
+            }
+        }
+    })?;
+    Ok(())
+}

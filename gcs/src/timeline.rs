@@ -1,0 +1,338 @@
+//! The GCS mission timeline, sans IO: it reads the swarm's status reports and decides which
+//! command to broadcast, repeating each one until every addressed UAV shows it took effect.
+
+use std::collections::{BTreeMap, VecDeque};
+
+use proto::gcs_to_uav::{Command, GcsCommand, MissionParams, Target};
+use proto::uav_to_gcs::UavStatus;
+use proto::uav_to_uav::UavMode;
+
+/// When the timeline moves on from one phase to the next (sim seconds).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimelineConfig {
+    /// Launch no earlier than this.
+    pub launch_at_s: f64,
+    /// Start the mission at this time; `None`: as soon as every UAV is at altitude.
+    pub start_mission_at_s: Option<f64>,
+    /// Recover once every UAV has done this many mission cycles (patrol cycles; a goto counts
+    /// one on arrival). `None` with no `recover_at_s`: never recover by condition.
+    pub recover_after_cycles: Option<u32>,
+    /// Recover at this time at the latest.
+    pub recover_at_s: Option<f64>,
+    /// Command a landing at this time; `None`: the UAVs land on arriving at their launch point.
+    pub land_at_s: Option<f64>,
+    /// Repeat the current command this often until it took effect.
+    pub retry_s: f64,
+    /// A UAV silent this long is lost: the timeline goes on without it.
+    pub lost_after_s: f64,
+}
+
+/// Where the timeline is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Phase {
+    /// Sending each UAV its mission until its status shows the mission id.
+    Params,
+    /// Waiting for the launch time, then launching until every UAV left the ground.
+    Launch,
+    /// Waiting for every UAV at altitude, then starting the mission.
+    StartMission,
+    /// Waiting for the mission cycles, then recovering.
+    Recover,
+    /// Waiting for every UAV to land (or commanding it at `land_at_s`).
+    Land,
+    /// Every UAV landed (or is lost).
+    Done,
+}
+
+/// What the GCS reports.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GcsEvent {
+    /// The timeline entered a phase.
+    PhaseChanged {
+        /// Sim time.
+        t_s: f64,
+        /// The new phase.
+        phase: Phase,
+    },
+    /// A UAV has not been heard for `lost_after_s`.
+    UavLost {
+        /// Sim time.
+        t_s: f64,
+        /// The UAV.
+        id: u32,
+        /// The phase it was lost in.
+        phase: Phase,
+    },
+    /// A UAV was heard again after being reported lost.
+    UavBack {
+        /// Sim time.
+        t_s: f64,
+        /// The UAV.
+        id: u32,
+    },
+}
+
+#[derive(Clone, Debug, Default)]
+struct UavView {
+    status: Option<UavStatus>,
+    last_heard_s: Option<f64>,
+    lost: bool,
+}
+
+/// The GCS logic of one run.
+pub struct Timeline {
+    config: TimelineConfig,
+    missions: BTreeMap<u32, MissionParams>,
+    uavs: BTreeMap<u32, UavView>,
+    phase: Phase,
+    next_seq: u32,
+    /// The command of the current phase, with its seq.
+    current: Current,
+    next_send_s: f64,
+    started_s: f64,
+    outbox: VecDeque<GcsCommand>,
+    events: VecDeque<GcsEvent>,
+}
+
+impl Timeline {
+    /// A timeline for these missions (one per UAV), starting at sim time `now_s`.
+    pub fn new(config: TimelineConfig, missions: Vec<MissionParams>, now_s: f64) -> Self {
+        let uavs = missions.iter().map(|m| (m.uav_id, UavView::default())).collect();
+        let missions = missions.into_iter().map(|m| (m.uav_id, m)).collect();
+        Self {
+            config,
+            missions,
+            uavs,
+            phase: Phase::Params,
+            next_seq: 1,
+            current: Current::None,
+            next_send_s: now_s,
+            started_s: now_s,
+            outbox: VecDeque::new(),
+            events: VecDeque::new(),
+        }
+    }
+
+    /// The phase now.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The latest status of every UAV (`None`: never heard).
+    pub fn statuses(&self) -> impl Iterator<Item = (u32, Option<&UavStatus>, bool)> {
+        self.uavs.iter().map(|(id, v)| (*id, v.status.as_ref(), v.lost))
+    }
+
+    /// UAVs that were lost (silent for `lost_after_s`) and not heard again.
+    pub fn lost(&self) -> Vec<u32> {
+        self.uavs.iter().filter(|(_, v)| v.lost).map(|(id, _)| *id).collect()
+    }
+
+    /// True when every UAV that is not lost has landed.
+    pub fn all_landed(&self) -> bool {
+        self.uavs
+            .values()
+            .all(|v| !v.lost && matches!(v.status.as_ref().map(|s| s.mode), Some(UavMode::Landed)))
+    }
+
+    /// A status report from UAV `sender`.
+    pub fn handle_status(&mut self, now_s: f64, sender: u32, status: &UavStatus) {
+        let Some(view) = self.uavs.get_mut(&sender) else {
+            return; // not part of this mission
+        };
+        view.status = Some(status.clone());
+        view.last_heard_s = Some(now_s);
+        if view.lost {
+            view.lost = false;
+            self.events.push_back(GcsEvent::UavBack { t_s: now_s, id: sender });
+        }
+        self.advance(now_s);
+    }
+
+    /// Time passed: check for lost UAVs, phase changes and repeats.
+    pub fn handle_timeout(&mut self, now_s: f64) {
+        let lost_after = self.config.lost_after_s;
+        let started = self.started_s;
+        for (id, view) in &mut self.uavs {
+            let heard = view.last_heard_s.unwrap_or(started);
+            if !view.lost && now_s - heard > lost_after {
+                view.lost = true;
+                self.events.push_back(GcsEvent::UavLost {
+                    t_s: now_s,
+                    id: *id,
+                    phase: self.phase,
+                });
+            }
+        }
+        self.advance(now_s);
+        if now_s >= self.next_send_s {
+            self.next_send_s = now_s + self.config.retry_s;
+            self.send_current();
+        }
+    }
+
+    /// When [`Timeline::handle_timeout`] is due.
+    pub fn poll_timeout(&self) -> f64 {
+        self.next_send_s
+    }
+
+    /// A command typed by hand (bench work with real boards): sent once, with a new seq.
+    pub fn manual(&mut self, target: Target, command: Command) {
+        let command_seq = self.take_seq();
+        self.outbox.push_back(GcsCommand {
+            target,
+            command_seq,
+            command,
+        });
+    }
+
+    /// The next command to broadcast.
+    pub fn poll_transmit(&mut self) -> Option<GcsCommand> {
+        self.outbox.pop_front()
+    }
+
+    /// The next event.
+    pub fn poll_event(&mut self) -> Option<GcsEvent> {
+        self.events.pop_front()
+    }
+
+    /// UAVs that count for phase conditions: heard and not lost.
+    fn active(&self) -> impl Iterator<Item = (&u32, &UavStatus)> {
+        self.uavs
+            .iter()
+            .filter(|(_, v)| !v.lost)
+            .filter_map(|(id, v)| v.status.as_ref().map(|s| (id, s)))
+    }
+
+    fn everyone(&self, pred: impl Fn(&UavStatus) -> bool) -> bool {
+        let known = self.uavs.values().filter(|v| !v.lost).count();
+        known > 0 && self.active().count() == known && self.active().all(|(_, s)| pred(s))
+    }
+
+    fn advance(&mut self, now_s: f64) {
+        loop {
+            let next = match self.phase {
+                Phase::Params => {
+                    let ok = self.everyone(|s| s.mission_id != 0);
+                    let ids_ok = self.active().all(|(id, s)| {
+                        self.missions.get(id).is_some_and(|m| m.mission_id == s.mission_id)
+                    });
+                    (ok && ids_ok).then_some(Phase::Launch)
+                }
+                Phase::Launch => self
+                    .everyone(|s| !matches!(s.mode, UavMode::Ground | UavMode::Landed))
+                    .then_some(Phase::StartMission),
+                Phase::StartMission => self
+                    .everyone(|s| s.mode != UavMode::Launch && s.mode != UavMode::Ground)
+                    .then_some(Phase::Recover),
+                Phase::Recover => self
+                    .everyone(|s| matches!(s.mode, UavMode::Recover | UavMode::Land | UavMode::Landed))
+                    .then_some(Phase::Land),
+                Phase::Land => self.all_landed_or_lost().then_some(Phase::Done),
+                Phase::Done => None,
+            };
+            let Some(next) = next else { break };
+            self.phase = next;
+            self.current = Current::None;
+            self.events.push_back(GcsEvent::PhaseChanged { t_s: now_s, phase: next });
+        }
+        self.choose_command(now_s);
+    }
+
+    fn all_landed_or_lost(&self) -> bool {
+        self.uavs.values().all(|v| {
+            v.lost || matches!(v.status.as_ref().map(|s| s.mode), Some(UavMode::Landed))
+        })
+    }
+
+    /// Decides the command of the current phase once its condition holds.
+    fn choose_command(&mut self, now_s: f64) {
+        if !matches!(self.current, Current::None) {
+            return;
+        }
+        let c = &self.config;
+        let command = match self.phase {
+            Phase::Params => {
+                let missions: Vec<MissionParams> = self.missions.values().cloned().collect();
+                let per_uav = missions
+                    .into_iter()
+                    .map(|m| (self.take_seq(), m))
+                    .collect();
+                self.current = Current::Missions(per_uav);
+                self.send_now(now_s);
+                return;
+            }
+            Phase::Launch => (now_s >= c.launch_at_s).then_some(Command::Launch),
+            Phase::StartMission => {
+                let at_altitude = self.everyone(|s| s.at_altitude);
+                let due = c.start_mission_at_s.map_or(at_altitude, |t| now_s >= t);
+                due.then_some(Command::StartMission)
+            }
+            Phase::Recover => {
+                let cycles_done = c.recover_after_cycles.is_some_and(|n| {
+                    self.everyone(|s| s.patrol_cycles_done >= n)
+                });
+                let due = c.recover_at_s.is_some_and(|t| now_s >= t);
+                (cycles_done || due).then_some(Command::Recover)
+            }
+            Phase::Land => c
+                .land_at_s
+                .is_some_and(|t| now_s >= t)
+                .then_some(Command::Land),
+            Phase::Done => None,
+        };
+        if let Some(command) = command {
+            let seq = self.take_seq();
+            self.current = Current::All(seq, command);
+            self.send_now(now_s);
+        }
+    }
+
+    fn take_seq(&mut self) -> u32 {
+        let seq = self.next_seq;
+        self.next_seq += 1;
+        seq
+    }
+
+    fn send_now(&mut self, now_s: f64) {
+        self.next_send_s = now_s + self.config.retry_s;
+        self.send_current();
+    }
+
+    /// (Re)sends the current command: each mission to its UAV until it is acknowledged, other
+    /// commands to all (a repeat has the same seq, so a UAV that already applied it ignores it;
+    /// it also tells the UAVs the GCS is alive).
+    fn send_current(&mut self) {
+        match &self.current {
+            Current::None => {}
+            Current::Missions(per_uav) => {
+                for (seq, m) in per_uav {
+                    let acked = self.uavs.get(&m.uav_id).and_then(|v| v.status.as_ref())
+                        .is_some_and(|s| s.mission_id == m.mission_id);
+                    if !acked {
+                        self.outbox.push_back(GcsCommand {
+                            target: Target::Ids(vec![m.uav_id]),
+                            command_seq: *seq,
+                            command: Command::Params(m.clone()),
+                        });
+                    }
+                }
+            }
+            Current::All(seq, command) => self.outbox.push_back(GcsCommand {
+                target: Target::All,
+                command_seq: *seq,
+                command: command.clone(),
+            }),
+        }
+    }
+}
+
+/// The command(s) of the current phase.
+enum Current {
+    /// Nothing to send yet (the phase's condition does not hold).
+    None,
+    /// One mission per UAV, each with its own seq.
+    Missions(Vec<(u32, MissionParams)>),
+    /// One command for every UAV.
+    All(u32, Command),
+}

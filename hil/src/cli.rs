@@ -1,0 +1,166 @@
+//! The `hil` command line.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+
+use crate::sim::SimOptions;
+
+/// swarm-hil: hardware-in-the-loop test harness for UAV swarms flying decentralized
+/// velocity-obstacle avoidance.
+#[derive(Debug, Parser)]
+#[command(name = "hil", version)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the swarm as real processes: plant, recorder, GCS and one payload per UAV.
+    Run(crate::run::RunArgs),
+    /// Simulate a scenario in one process, in virtual time (deterministic for a seed).
+    Sim {
+        /// A built-in scenario name or a TOML file.
+        scenario: String,
+        /// Overrides the scenario's seed.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Output folder for run.mcap and summary.json.
+        #[arg(long, default_value = "out/sim")]
+        out: PathBuf,
+        /// Swarm key file (default: a key derived from the seed, so runs are reproducible).
+        #[arg(long)]
+        key: Option<PathBuf>,
+    },
+    /// List the built-in scenarios.
+    Scenarios,
+    /// Scenario tools.
+    Scenario {
+        #[command(subcommand)]
+        command: ScenarioCommand,
+    },
+    /// Validate a scenario file (errors give file, line, column and field).
+    Check {
+        /// The TOML file (or a built-in name).
+        scenario: String,
+    },
+    /// The plant process (motion model, air emulator, board bridge); started by `hil run`.
+    Plant(crate::plant::PlantArgs),
+    /// The recorder process (every datagram and sample into MCAP); started by `hil run`.
+    Record(crate::recorder::RecordArgs),
+    /// Write a new random swarm key (mode 0600) to FILE.
+    Keygen {
+        /// Where to write it; an existing file is never overwritten.
+        file: PathBuf,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum ScenarioCommand {
+    /// Print a built-in scenario as TOML, to copy and edit.
+    Show {
+        /// Its name (see `hil scenarios`).
+        name: String,
+    },
+}
+
+/// Entry point of the binary.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    init_logging();
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("hil: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn init_logging() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .init();
+}
+
+fn run(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Sim { scenario, seed, out, key } => {
+            let scenario = crate::load_scenario(&scenario)?;
+            let seed = seed.unwrap_or(scenario.seed);
+            let key = match key {
+                Some(path) => net::read_key(&path)?,
+                None => crate::sim::key_from_seed(seed),
+            };
+            let options = SimOptions { seed: Some(seed), key: Some(key) };
+            let summary = crate::sim::simulate_to_dir(&scenario, &options, &out)?;
+            print!("{}", summary.verdict());
+            println!("wrote {}", out.display());
+            Ok(if summary.passed() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+        }
+        Command::Run(args) => {
+            let out = args.out.clone();
+            let summary = crate::run::run(args)?;
+            print!("{}", summary.verdict());
+            println!("wrote {}", out.display());
+            Ok(if summary.passed() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+        }
+        Command::Scenarios => {
+            for name in scenario::builtin_names() {
+                let s = scenario::builtin(name).context("built-in scenario")?;
+                println!("{name:<24} {}", s.description);
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Scenario { command: ScenarioCommand::Show { name } } => {
+            match scenario::builtin_source(&name) {
+                Some(text) => {
+                    print!("{text}");
+                    Ok(ExitCode::SUCCESS)
+                }
+                None => anyhow::bail!(
+                    "no built-in scenario {name:?} (built in: {})",
+                    scenario::builtin_names().join(", ")
+                ),
+            }
+        }
+        Command::Check { scenario } => check(&scenario),
+        Command::Plant(args) => {
+            crate::plant::run(args)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Record(args) => {
+            crate::recorder::run(args)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Keygen { file } => {
+            let key = net::generate_key()?;
+            net::write_key(&file, &key)?;
+            println!("wrote a new swarm key to {}", file.display());
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn check(name_or_path: &str) -> Result<ExitCode> {
+    if scenario::builtin(name_or_path).is_some() {
+        println!("{name_or_path}: built-in scenario, valid");
+        return Ok(ExitCode::SUCCESS);
+    }
+    match scenario::load(Path::new(name_or_path)) {
+        Ok(s) => {
+            println!("{name_or_path}: valid ({}, {} UAVs)", s.name, s.uavs.len());
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(e) => {
+            eprintln!("{e}");
+            Ok(ExitCode::FAILURE)
+        }
+    }
+}

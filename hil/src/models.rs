@@ -1,0 +1,99 @@
+//! The scenario's plant and network settings as the world models take them.
+
+use anyhow::{Context, Result};
+use glam::DVec2;
+use scenario::Scenario;
+
+/// The plant model of a scenario.
+pub fn plant_config(scenario: &Scenario, seed: u64) -> world::PlantConfig {
+    let o = &scenario.plant;
+    world::PlantConfig {
+        sample_period_s: 1.0 / scenario.params.sample_hz,
+        accel_limit_mps2: o.accel_limit_mps2,
+        lag_time_constant_s: o.lag_s,
+        wind_mps: o.wind_mps,
+        gust_sigma_mps: 0.0,
+        gps_noise_sigma_m: o.gps_noise_m,
+        seed,
+        ..world::PlantConfig::default()
+    }
+}
+
+/// The air (radio link) model of a scenario: its network and its faults.
+pub fn air_config(scenario: &Scenario, seed: u64) -> world::AirConfig {
+    let n = &scenario.network;
+    let topology = match &n.topology {
+        scenario::Topology::Full => world::Topology::Full,
+        scenario::Topology::Range { range_m } => world::Topology::Range { range_m: *range_m },
+        scenario::Topology::Ring => world::Topology::Ring,
+        scenario::Topology::Line => world::Topology::Line,
+        scenario::Topology::Tree { fanout } => world::Topology::Tree {
+            fanout: *fanout as usize,
+        },
+        scenario::Topology::Explicit { edges } => world::Topology::Explicit {
+            edges: edges.iter().map(|[a, b]| (*a, *b)).collect(),
+        },
+    };
+    let mut outages = Vec::new();
+    let mut faults = Vec::new();
+    for f in &scenario.faults {
+        match f {
+            scenario::Fault::Outage { uav, from_s, to_s } => outages.push(world::Outage {
+                uav: *uav,
+                from_s: *from_s,
+                to_s: *to_s,
+            }),
+            scenario::Fault::Loss { from_s, to_s, loss } => faults.push(world::LinkFault {
+                from_s: *from_s,
+                to_s: *to_s,
+                loss: *loss,
+                extra_latency_ms: 0.0,
+            }),
+            scenario::Fault::Latency { from_s, to_s, extra_ms } => faults.push(world::LinkFault {
+                from_s: *from_s,
+                to_s: *to_s,
+                loss: 0.0,
+                extra_latency_ms: *extra_ms,
+            }),
+        }
+    }
+    world::AirConfig {
+        topology,
+        loss: n.loss,
+        latency_ms: n.latency_ms,
+        jitter_ms: n.jitter_ms,
+        outages,
+        faults,
+        seed,
+    }
+}
+
+/// The scenario's obstacles, preprocessed (for clearance measurements).
+pub fn obstacles(scenario: &Scenario) -> Result<avoid::Obstacles> {
+    let shapes: Vec<avoid::ObstacleShape> = scenario
+        .obstacles
+        .iter()
+        .map(|o| match o {
+            scenario::Obstacle::Circle { center, radius_m } => avoid::ObstacleShape::Circle {
+                center: DVec2::from(*center),
+                radius_m: *radius_m,
+            },
+            scenario::Obstacle::Polygon { vertices } => avoid::ObstacleShape::Polygon {
+                vertices: vertices.iter().map(|v| DVec2::from(*v)).collect(),
+            },
+        })
+        .collect();
+    avoid::Obstacles::new(&shapes, &avoid::Params::default()).context("scenario obstacles")
+}
+
+/// The air's drop reason as the wire reports it.
+pub fn drop_reason(r: world::DropReason) -> proto::air_to_recorder::DropReason {
+    use proto::air_to_recorder::DropReason as W;
+    match r {
+        world::DropReason::OutOfRange => W::OutOfRange,
+        world::DropReason::NoLink => W::NoLink,
+        world::DropReason::Loss => W::Loss,
+        world::DropReason::SenderOutage => W::SenderOutage,
+        world::DropReason::ReceiverOutage => W::ReceiverOutage,
+    }
+}

@@ -1,0 +1,112 @@
+//! The air emulator of the plant process: heartbeats come in from the payloads' radio sockets,
+//! and a copy goes out to each receiver the link model lets it reach, after its latency.
+
+use std::collections::BTreeMap;
+use std::net::{SocketAddr, UdpSocket};
+
+use proto::air_to_recorder::{AirReport, DropReason, Outcome};
+use proto::{Message, Verifier};
+use world::DelayQueue;
+
+use crate::models::drop_reason;
+
+/// What the air has done so far.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct AirCounters {
+    /// Heartbeat datagrams received from senders.
+    pub received: u64,
+    /// Copies delivered.
+    pub delivered: u64,
+    /// Copies dropped by the link model.
+    pub dropped: u64,
+    /// Datagrams that did not decode (not forwarded).
+    pub unparseable: u64,
+    /// Copies for a receiver whose radio address is not known yet.
+    pub receiver_unknown: u64,
+}
+
+/// The emulator's state.
+pub struct AirEmulator {
+    model: world::Air,
+    /// Learnt from each UAV's own verified datagrams (a forgery cannot redirect a UAV's traffic).
+    addresses: BTreeMap<u32, SocketAddr>,
+    verifier: Verifier,
+    queue: DelayQueue<(u32, Vec<u8>)>,
+    /// Counters for the summary.
+    pub counters: AirCounters,
+}
+
+impl AirEmulator {
+    /// An emulator with this link model.
+    pub fn new(model: world::Air, key: Option<proto::Key>) -> Self {
+        Self {
+            model,
+            addresses: BTreeMap::new(),
+            verifier: Verifier::new(key, Default::default()),
+            queue: DelayQueue::new(),
+            counters: AirCounters::default(),
+        }
+    }
+
+    /// A datagram from `src` at sim time `t`: decide each receiver's copy; returns the reports.
+    pub fn receive(
+        &mut self,
+        t: f64,
+        bytes: Vec<u8>,
+        src: SocketAddr,
+        positions: &dyn Fn(u32) -> Option<[f64; 3]>,
+    ) -> Vec<AirReport> {
+        self.counters.received += 1;
+        let Ok((header, Message::Heartbeat(_))) = proto::decode(&bytes) else {
+            self.counters.unparseable += 1;
+            return vec![AirReport {
+                t_s: t,
+                from: 0,
+                to: 0,
+                seq: 0,
+                outcome: Outcome::Dropped(DropReason::Unparseable),
+            }];
+        };
+        if self.verifier.open(net::wall_us(), &bytes).is_ok() {
+            self.addresses.insert(header.sender, src);
+        }
+        let mut reports = Vec::new();
+        for (to, fate) in self.model.route(t, header.sender, positions) {
+            let outcome = match fate {
+                world::Fate::Deliver { latency_s } => {
+                    self.queue.push(t + latency_s, (to, bytes.clone()));
+                    Outcome::Delivered {
+                        latency_ms: (latency_s * 1e3) as f32,
+                    }
+                }
+                world::Fate::Drop(reason) => {
+                    self.counters.dropped += 1;
+                    Outcome::Dropped(drop_reason(reason))
+                }
+            };
+            reports.push(AirReport {
+                t_s: t,
+                from: header.sender,
+                to,
+                seq: header.seq,
+                outcome,
+            });
+        }
+        reports
+    }
+
+    /// Sends every copy due at sim time `t`.
+    pub fn deliver_due(&mut self, t: f64, socket: &UdpSocket) {
+        while let Some((_, (to, bytes))) = self.queue.pop_due(t) {
+            match self.addresses.get(&to) {
+                Some(addr) => {
+                    self.counters.delivered += 1;
+                    if let Err(e) = socket.send_to(&bytes, addr) {
+                        tracing::warn!(to, error = %e, "air: send failed");
+                    }
+                }
+                None => self.counters.receiver_unknown += 1,
+            }
+        }
+    }
+}

@@ -1,0 +1,227 @@
+//! `hil plant`: the plant process. It owns sim time, moves every UAV with the motion model,
+//! publishes state samples over iceoryx2 (or the UDP bridge for a board), applies the velocity
+//! commands, runs the air emulator, and copies everything to the recorder.
+
+mod air;
+
+use std::collections::BTreeMap;
+use std::net::{SocketAddr, UdpSocket};
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+use std::sync::mpsc::{Receiver, channel};
+use std::thread;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use link::PlantEndpoint;
+use proto::{Message, Signer};
+
+use crate::models::{air_config, plant_config};
+pub use air::{AirCounters, AirEmulator};
+
+/// Sender id of the air emulator's reports on the wire.
+pub const AIR_ID: u32 = 0xFFFF_FF01;
+
+/// Options of `hil plant`.
+#[derive(Debug, clap::Args)]
+pub struct PlantArgs {
+    /// Scenario: a built-in name or a TOML file.
+    pub scenario: String,
+    /// Run namespace of the iceoryx2 services.
+    #[arg(long)]
+    pub namespace: String,
+    /// Where the air emulator listens for heartbeats.
+    #[arg(long)]
+    pub air: SocketAddr,
+    /// Where the UDP bridge for remote boards listens.
+    #[arg(long)]
+    pub bridge: Option<SocketAddr>,
+    /// UAVs that fly on a remote board through the bridge (the rest use shared memory).
+    #[arg(long = "bridge-uav", requires = "bridge")]
+    pub bridge_uavs: Vec<u32>,
+    /// The recorder: every state, command and air delivery is copied there.
+    #[arg(long)]
+    pub recorder: Option<SocketAddr>,
+    /// Sim-time speed (1 for real boards).
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f64,
+    /// Swarm key file.
+    #[arg(long, conflicts_with = "no_key")]
+    pub key: Option<PathBuf>,
+    /// Run without a key.
+    #[arg(long)]
+    pub no_key: bool,
+    /// Overrides the scenario's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Write the final counters as JSON here on exit.
+    #[arg(long)]
+    pub counters_out: Option<PathBuf>,
+}
+
+/// What the plant counted, for the summary.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct PlantCounters {
+    /// Steps taken.
+    pub steps: u64,
+    /// State samples published (all UAVs).
+    pub states_published: u64,
+    /// Velocity commands applied (all UAVs).
+    pub commands_received: u64,
+    /// Copies sent to the recorder.
+    pub tapped: u64,
+    /// The air's counters.
+    pub air: AirCounters,
+    /// Steps that started late (the machine could not keep up with `--speed`).
+    pub late_steps: u64,
+}
+
+/// Runs the plant until SIGINT/SIGTERM or the scenario's duration.
+pub fn run(args: PlantArgs) -> Result<()> {
+    let scenario = crate::load_scenario(&args.scenario)?;
+    let key = crate::key_from_args(args.key.as_deref(), args.no_key)?;
+    let stop = crate::stop_flag()?;
+    let seed = args.seed.unwrap_or(scenario.seed);
+    let ns = link::Namespace::new(&args.namespace).context("--namespace")?;
+    if let Err(e) = ns.cleanup_dead_nodes() {
+        tracing::warn!(error = %e, "could not clean up dead iceoryx2 nodes");
+    }
+    let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
+    let mut plant = world::Plant::new(plant_config(&scenario, seed))?;
+    let mut endpoints: BTreeMap<u32, Box<dyn PlantEndpoint>> = BTreeMap::new();
+    let bridge = match args.bridge {
+        Some(addr) => Some(link::udp::UdpBridge::bind(addr, key.clone())?),
+        None => None,
+    };
+    for u in &scenario.uavs {
+        plant.add_uav(u.id, [u.start[0], u.start[1], 0.0])?;
+        let endpoint: Box<dyn PlantEndpoint> = if args.bridge_uavs.contains(&u.id) {
+            let b = bridge.as_ref().context("--bridge-uav needs --bridge")?;
+            Box::new(b.endpoint(u.id)?)
+        } else {
+            Box::new(
+                link::shm::ShmPlantEndpoint::create(&ns, u.id)
+                    .with_context(|| format!("shared memory for UAV {}", u.id))?,
+            )
+        };
+        endpoints.insert(u.id, endpoint);
+    }
+    let mut air = AirEmulator::new(world::Air::new(air_config(&scenario, seed), &ids)?, key.clone());
+    let air_socket = net::unicast(args.air).with_context(|| format!("air socket {}", args.air))?;
+    let air_inbox = spawn_receiver(air_socket.try_clone()?)?;
+    let tap_socket = net::unicast(SocketAddr::from(([127, 0, 0, 1], 0)))?;
+    let mut tap = Tap {
+        socket: tap_socket,
+        to: args.recorder,
+        signers: ids.iter().map(|&id| (id, Signer::new(id, key.clone()))).collect(),
+        air_signer: Signer::new(AIR_ID, key.clone()),
+        sent: 0,
+    };
+    let mut counters = PlantCounters::default();
+    let period = plant_config(&scenario, seed).sample_period_s;
+    let wall_period = Duration::from_secs_f64(period / args.speed);
+    let started = Instant::now();
+    tracing::info!(uavs = ids.len(), speed = args.speed, "plant up");
+    let mut seqs: BTreeMap<u32, u64> = BTreeMap::new();
+    while !stop.load(Ordering::Relaxed) && plant.t_s() <= scenario.duration_s {
+        let deadline = started + wall_period * (plant.step_index() as u32);
+        let now = Instant::now();
+        if deadline > now {
+            thread::sleep(deadline - now);
+        } else if now - deadline > wall_period {
+            counters.late_steps += 1;
+        }
+        let t = plant.t_s();
+        // The air: new heartbeats in, due copies out.
+        while let Ok((bytes, src)) = air_inbox.try_recv() {
+            let reports = air.receive(t, bytes, src, &|j| plant.true_state(j).map(|s| s.position));
+            for r in reports {
+                tap.send(&Message::Air(r), None);
+            }
+        }
+        air.deliver_due(t, &air_socket);
+        // Commands in (one sample after the payload decided: the link latency of a real HIL).
+        for (&id, endpoint) in endpoints.iter_mut() {
+            loop {
+                match endpoint.try_recv_command() {
+                    Ok(Some(c)) => {
+                        counters.commands_received += 1;
+                        if plant.set_command(id, c.velocity).is_ok() {
+                            let cmd = proto::uav_to_plant::VelocityCommand { t_s: c.t_s, velocity: c.velocity };
+                            tap.send(&Message::Command(cmd), Some(id));
+                        }
+                    }
+                    Ok(None) => break,
+                    Err(e) => {
+                        tracing::warn!(id, error = %e, "command link");
+                        break;
+                    }
+                }
+            }
+        }
+        // States out.
+        for (&id, endpoint) in endpoints.iter_mut() {
+            let Some(s) = plant.reported_state(id) else { continue };
+            let seq = seqs.entry(id).or_insert(0);
+            *seq += 1;
+            let sample = link::StateSample { t_s: t, position: s.position, velocity: s.velocity, seq: *seq };
+            match endpoint.publish_state(&sample) {
+                Ok(()) => counters.states_published += 1,
+                Err(e) => tracing::warn!(id, error = %e, "state link"),
+            }
+            let wire = proto::plant_to_uav::StateSample { t_s: t, position: s.position, velocity: s.velocity };
+            tap.send(&Message::State(wire), Some(id));
+        }
+        plant.step();
+        counters.steps += 1;
+    }
+    counters.tapped = tap.sent;
+    counters.air = air.counters;
+    tracing::info!(?counters, "plant stopping");
+    if let Some(path) = &args.counters_out {
+        std::fs::write(path, serde_json::to_vec_pretty(&counters)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// Copies to the recorder, signed as the UAV they concern (states, commands) or as the air.
+struct Tap {
+    socket: UdpSocket,
+    to: Option<SocketAddr>,
+    signers: BTreeMap<u32, Signer>,
+    air_signer: Signer,
+    sent: u64,
+}
+
+impl Tap {
+    fn send(&mut self, msg: &Message, uav: Option<u32>) {
+        let Some(to) = self.to else { return };
+        let signer = match uav.and_then(|id| self.signers.get_mut(&id)) {
+            Some(s) => s,
+            None => &mut self.air_signer,
+        };
+        match signer.seal(net::wall_us(), msg) {
+            Ok(bytes) => {
+                self.sent += 1;
+                if let Err(e) = self.socket.send_to(&bytes, to) {
+                    tracing::warn!(error = %e, "tap to the recorder failed");
+                }
+            }
+            Err(e) => tracing::warn!(error = %e, "tap: could not seal"),
+        }
+    }
+}
+
+fn spawn_receiver(socket: UdpSocket) -> Result<Receiver<(Vec<u8>, SocketAddr)>> {
+    let (tx, rx) = channel();
+    thread::Builder::new().name("air".into()).spawn(move || {
+        let mut buf = vec![0u8; net::MAX_DATAGRAM];
+        while let Ok((n, src)) = socket.recv_from(&mut buf) {
+            if tx.send((buf[..n].to_vec(), src)).is_err() {
+                return;
+            }
+        }
+    })?;
+    Ok(rx)
+}

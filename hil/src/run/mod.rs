@@ -1,0 +1,267 @@
+//! `hil run`: the whole swarm as real processes — plant, recorder, one payload per UAV, GCS —
+//! in a fresh namespace (iceoryx2 service prefix and UDP ports of its own), watched until the
+//! GCS is done or the scenario's time runs out, then the verdict from the recording.
+
+mod children;
+mod progress;
+mod verdict;
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+
+use children::{Proc, Role};
+pub use verdict::verdict_from_recording;
+
+/// Options of `hil run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// A built-in scenario name or a TOML file (default: the eight-UAV crossing patrol).
+    pub scenario: Option<String>,
+    /// Sim-time speed (1 for real boards).
+    #[arg(long, default_value_t = 10.0)]
+    pub speed: f64,
+    /// Output folder: run.mcap, summary.json, plots, logs/.
+    #[arg(long, default_value = "out/run")]
+    pub out: PathBuf,
+    /// Swarm key file (default: a fresh key in OUT/swarm.key).
+    #[arg(long)]
+    pub key: Option<PathBuf>,
+    /// First of the five UDP ports of the run (default: a free range picked at random).
+    #[arg(long)]
+    pub base_port: Option<u16>,
+    /// Fly these UAVs on the UDP plant bridge instead of shared memory (as a board would).
+    #[arg(long = "bridge-uav")]
+    pub bridge_uavs: Vec<u32>,
+    /// Do not start a payload for these UAVs (their boards run elsewhere, e.g. on the LAN).
+    #[arg(long = "external-uav")]
+    pub external_uavs: Vec<u32>,
+    /// Overrides the scenario's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// Runs the swarm; returns the verdict (also written to OUT/summary.json).
+pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
+    let name = args.scenario.clone().unwrap_or_else(|| scenario::DEFAULT_SCENARIO.to_string());
+    let scenario = crate::load_scenario(&name)?;
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        bail!("--speed {}: must be a positive number", args.speed);
+    }
+    let stop = crate::stop_flag()?;
+    let out = &args.out;
+    let logs = out.join("logs");
+    let counters = out.join("counters");
+    for dir in [out, &logs, &counters] {
+        fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let key_path = match &args.key {
+        Some(k) => k.clone(),
+        None => fresh_key(out)?,
+    };
+    let mcap = out.join("run.mcap");
+    let _ = fs::remove_file(&mcap);
+    let layout = net::RunLayout::local(match args.base_port {
+        Some(p) => p,
+        None => free_base_port()?,
+    });
+    let namespace = link::Namespace::unique();
+    let bins = Binaries::next_to_this_exe()?;
+    let speed = args.speed.to_string();
+    let key_arg = key_path.display().to_string();
+    let scenario_arg = scenario_argument(&name, &scenario, out)?;
+    let common_key = ["--key".to_string(), key_arg.clone()];
+    let group_args = [
+        "--downlink".into(), layout.downlink.to_string(),
+        "--uplink".into(), layout.uplink.to_string(),
+        "--interface".into(), layout.interface.to_string(),
+    ];
+    let counters_arg = |n: &str| ["--counters-out".to_string(), counters.join(format!("{n}.json")).display().to_string()];
+
+    let mut procs: Vec<Proc> = Vec::new();
+    let started = Instant::now();
+    // The recorder first, so it hears everything; then the plant, the payloads, the GCS.
+    let mut rec_args = vec!["record".into(), scenario_arg.clone(), "--listen".into(), layout.recorder.to_string(), "--out".into(), mcap.display().to_string()];
+    rec_args.extend(group_args.iter().cloned());
+    rec_args.extend(common_key.iter().cloned());
+    rec_args.extend(counters_arg("recorder"));
+    procs.push(Proc::spawn(Role::Recorder, "recorder".into(), &bins.hil, &rec_args, &logs)?);
+
+    let mut plant_args = vec![
+        "plant".into(), scenario_arg.clone(),
+        "--namespace".into(), namespace.to_string(),
+        "--air".into(), layout.air.to_string(),
+        "--bridge".into(), layout.bridge.to_string(),
+        "--recorder".into(), layout.recorder.to_string(),
+        "--speed".into(), speed.clone(),
+    ];
+    for id in &args.bridge_uavs {
+        plant_args.extend(["--bridge-uav".into(), id.to_string()]);
+    }
+    if let Some(seed) = args.seed {
+        plant_args.extend(["--seed".into(), seed.to_string()]);
+    }
+    plant_args.extend(common_key.iter().cloned());
+    plant_args.extend(counters_arg("plant"));
+    procs.push(Proc::spawn(Role::Plant, "plant".into(), &bins.hil, &plant_args, &logs)?);
+
+    for u in &scenario.uavs {
+        if args.external_uavs.contains(&u.id) {
+            continue;
+        }
+        let plant = if args.bridge_uavs.contains(&u.id) {
+            format!("udp://{}", layout.bridge)
+        } else {
+            "shm".into()
+        };
+        let mut a = vec![
+            "--id".into(), u.id.to_string(),
+            "--plant".into(), plant,
+            "--namespace".into(), namespace.to_string(),
+            "--radio".into(), format!("air://{}", layout.air),
+            "--recorder".into(), layout.recorder.to_string(),
+            "--speed".into(), speed.clone(),
+        ];
+        a.extend(group_args.iter().cloned());
+        a.extend(common_key.iter().cloned());
+        a.extend(counters_arg(&format!("payload-{}", u.id)));
+        procs.push(Proc::spawn(Role::Payload(u.id), format!("payload-{}", u.id), &bins.payload, &a, &logs)?);
+    }
+    let mut gcs_args = vec![scenario_arg.clone(), "--speed".into(), speed.clone()];
+    gcs_args.extend(group_args.iter().cloned());
+    gcs_args.extend(common_key.iter().cloned());
+    gcs_args.extend(counters_arg("gcs"));
+    procs.push(Proc::spawn(Role::Gcs, "gcs".into(), &bins.gcs, &gcs_args, &logs)?);
+
+    let mut notes = Vec::new();
+    let mut progress = progress::Progress::new(&layout, scenario.duration_s);
+    // Wall-time budget: the scenario's duration at this speed, plus start-up slack.
+    let budget = Duration::from_secs_f64(scenario.duration_s / args.speed) + Duration::from_secs(30);
+    let mut gcs_ok = false;
+    loop {
+        std::thread::sleep(Duration::from_millis(200));
+        progress.update();
+        let mut fatal = false;
+        let mut gcs_done = false;
+        for p in procs.iter_mut() {
+            let Some(status) = p.poll() else { continue };
+            match p.role {
+                Role::Gcs => {
+                    gcs_done = true;
+                    gcs_ok = status.success();
+                }
+                Role::Payload(id) => {
+                    let msg = format!("payload of UAV {id} (pid {}) died: {status}; its log ends:\n{}", p.pid(), p.log_tail(8));
+                    progress.println(&msg);
+                    notes.push(format!("UAV {id}: payload process died ({status}) — a lost UAV"));
+                }
+                Role::Plant | Role::Recorder => {
+                    let msg = format!("{} (pid {}) died: {status}; its log ends:\n{}", p.name, p.pid(), p.log_tail(12));
+                    progress.println(&msg);
+                    notes.push(format!("{} died ({status}): run stopped", p.name));
+                    fatal = true;
+                }
+            }
+        }
+        if stop.load(Ordering::Relaxed) {
+            notes.push("stopped by a signal (Ctrl-C) before the end".into());
+            break;
+        }
+        if gcs_done || fatal {
+            break;
+        }
+        if started.elapsed() > budget {
+            notes.push(format!("wall-time budget of {}s exceeded", budget.as_secs()));
+            break;
+        }
+    }
+    progress.finish();
+    shut_down(&mut procs);
+    let recorder_ok = procs.iter().any(|p| p.role == Role::Recorder && p.exit.is_some_and(|s| s.success()));
+    if !recorder_ok {
+        notes.push("the recorder did not finish cleanly: the MCAP is read up to its last chunk".into());
+    }
+    let mut summary = verdict_from_recording(&scenario, &mcap, &counters, args.seed.unwrap_or(scenario.seed))?;
+    if !gcs_ok {
+        summary.all_completed = false;
+    }
+    summary.notes.extend(notes);
+    crate::sim::write_summary(out, &summary)?;
+    crate::report::write_plots(out, &scenario, &mcap);
+    Ok(summary)
+}
+
+/// Stops everything: payloads and GCS first, then the plant, the recorder last (so it records
+/// what the others sent until the end).
+fn shut_down(procs: &mut [Proc]) {
+    let grace = Duration::from_secs(5);
+    for stage in [&[Role::Gcs][..], &[Role::Plant][..], &[Role::Recorder][..]] {
+        let in_stage = |p: &Proc| match p.role {
+            Role::Payload(_) => stage.contains(&Role::Gcs),
+            r => stage.contains(&r),
+        };
+        for p in procs.iter_mut().filter(|p| in_stage(p)) {
+            p.terminate();
+        }
+        for p in procs.iter_mut().filter(|p| in_stage(p)) {
+            p.wait_or_kill(grace);
+        }
+    }
+}
+
+/// Built-in scenarios are passed by name; a file by its absolute path (children may run in
+/// another directory).
+fn scenario_argument(name: &str, _scenario: &scenario::Scenario, _out: &Path) -> Result<String> {
+    if scenario::builtin(name).is_some() {
+        return Ok(name.to_string());
+    }
+    Ok(fs::canonicalize(name).with_context(|| format!("scenario file {name}"))?.display().to_string())
+}
+
+/// A new key in OUT/swarm.key (replacing the last run's).
+fn fresh_key(out: &Path) -> Result<PathBuf> {
+    let path = out.join("swarm.key");
+    let _ = fs::remove_file(&path);
+    net::write_key(&path, &net::generate_key()?)?;
+    Ok(path)
+}
+
+/// A base port whose five ports are free now, picked at random so parallel runs differ.
+fn free_base_port() -> Result<u16> {
+    let mut seed = std::process::id() as u64 ^ net::wall_us();
+    for _ in 0..64 {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let base = 20_000 + ((seed >> 33) % 8_000) as u16 * 5;
+        let free = (0..5).all(|i| std::net::UdpSocket::bind(("127.0.0.1", base + i)).is_ok());
+        if free {
+            return Ok(base);
+        }
+    }
+    bail!("no free range of five UDP ports found on 127.0.0.1")
+}
+
+/// The `payload`, `gcs` and `hil` binaries, which cargo puts side by side.
+struct Binaries {
+    hil: PathBuf,
+    payload: PathBuf,
+    gcs: PathBuf,
+}
+
+impl Binaries {
+    fn next_to_this_exe() -> Result<Self> {
+        let hil = std::env::current_exe().context("locating the hil binary")?;
+        let dir = hil.parent().context("hil binary has no folder")?.to_path_buf();
+        let found = |name: &str| -> Result<PathBuf> {
+            let p = dir.join(name);
+            if p.exists() {
+                Ok(p)
+            } else {
+                bail!("{} not found next to hil: build it with `cargo build --release -p payload -p gcs -p hil`", p.display())
+            }
+        };
+        Ok(Self { payload: found("payload")?, gcs: found("gcs")?, hil })
+    }
+}

@@ -1,0 +1,107 @@
+//! The verdict of a real run, from what the recording holds and what each process counted.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use proto::uav_to_uav::UavMode;
+
+use crate::analysis::analyze;
+use crate::summary::{Summary, TopicCount, UavResult};
+
+/// Builds the summary of a run of `scenario` from its MCAP and the counters its processes wrote.
+pub fn verdict_from_recording(scenario: &scenario::Scenario, mcap: &Path, counters: &Path, seed: u64) -> Result<Summary> {
+    let read = record::read_file(mcap).with_context(|| format!("reading {}", mcap.display()))?;
+    let mut notes = Vec::new();
+    if read.truncated {
+        notes.push("run.mcap was cut short; read up to its last complete chunk".to_string());
+    }
+    let a = analyze(&read.messages, scenario);
+    let recovers = gcs::recovers(scenario);
+    let uavs: Vec<UavResult> = scenario
+        .uavs
+        .iter()
+        .map(|u| {
+            let status = a.last_status.get(&u.id);
+            let position = a.last_position.get(&u.id).copied().unwrap_or([u.start[0], u.start[1], 0.0]);
+            let from_launch = (position[0] - u.start[0]).hypot(position[1] - u.start[1]);
+            let mode = status.map(|s| s.mode);
+            let on_ground = position[2] <= 0.2;
+            UavResult {
+                id: u.id,
+                final_mode: mode.map_or("never heard".into(), |m| format!("{m:?}")),
+                landed: mode == Some(UavMode::Landed) && on_ground && from_launch <= crate::LANDING_TOLERANCE_M,
+                cycles_done: status.map_or(0, |s| s.patrol_cycles_done),
+                path_length_m: a.path_length_m.get(&u.id).copied().unwrap_or(0.0),
+                distance_from_launch_m: from_launch,
+                lost: status.is_none(),
+            }
+        })
+        .collect();
+    let all_completed = if recovers { uavs.iter().all(|u| u.landed) } else { uavs.iter().all(|u| u.cycles_done >= 1) };
+    let mut messages: BTreeMap<String, TopicCount> = BTreeMap::new();
+    crate::sim::add_recorded_counts(&mut messages, &record::topic_counts(&read.messages));
+    add_sender_counts(&mut messages, counters, &mut notes);
+    for (reason, n) in &a.rejected {
+        notes.push(format!("{n} datagram(s) rejected by the recorder: {reason}"));
+    }
+    Ok(Summary {
+        scenario: scenario.name.clone(),
+        kind: "run".into(),
+        seed,
+        duration_s: a.end_s,
+        all_completed,
+        uavs,
+        min_separation_m: a.separation.min().cloned(),
+        safe_distance_m: scenario.params.safe_distance_m,
+        violations: a.separation.violations(),
+        min_obstacle_clearance_m: a.min_obstacle_clearance_m,
+        messages,
+        gcs_phase: read_json(&counters.join("gcs.json"))
+            .and_then(|v| v["phase"].as_str().map(str::to_string))
+            .unwrap_or_else(|| "unknown".into()),
+        notes,
+    })
+}
+
+fn read_json(path: &Path) -> Option<serde_json::Value> {
+    serde_json::from_slice(&fs::read(path).ok()?).ok()
+}
+
+/// What the senders say they sent, from the counters files of the processes.
+fn add_sender_counts(messages: &mut BTreeMap<String, TopicCount>, dir: &Path, notes: &mut Vec<String>) {
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().to_string();
+        let Some(v) = read_json(&entry.path()) else {
+            notes.push(format!("counters file {name} is missing or unreadable"));
+            continue;
+        };
+        let mut add = |kind: &str, field: &str, value: &serde_json::Value| {
+            let n = value.as_u64().unwrap_or(0);
+            let c = messages.entry(kind.into()).or_default();
+            match field {
+                "sent" => c.sent += n,
+                "delivered" => c.delivered += n,
+                "dropped" => c.dropped += n,
+                _ => c.rejected += n,
+            }
+        };
+        if name.starts_with("payload-") {
+            let c = &v["counters"];
+            add("heartbeat", "sent", &c["heartbeats_sent"]);
+            add("status", "sent", &c["heartbeats_sent"]);
+            add("velocity_command", "sent", &c["commands_sent"]);
+            add("decision", "sent", &v["decisions_sent"]);
+            let rejected: u64 = c["rejected"].as_object().map_or(0, |o| o.values().filter_map(|x| x.as_u64()).sum());
+            add("heartbeat", "rejected", &serde_json::json!(rejected));
+        } else if name == "plant.json" {
+            add("state", "sent", &v["states_published"]);
+            add("heartbeat", "delivered", &v["air"]["delivered"]);
+            add("heartbeat", "dropped", &v["air"]["dropped"]);
+        } else if name == "gcs.json" {
+            add("gcs_command", "sent", &v["commands_sent"]);
+        }
+    }
+}

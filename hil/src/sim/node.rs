@@ -1,0 +1,159 @@
+//! One simulated UAV: its payload core with the signer and verifier a real board has.
+
+use std::collections::BTreeMap;
+
+use anyhow::{Context, Result};
+use payload::{Event, Payload, PayloadConfig, Transmit};
+use proto::air_to_recorder::{AirReport, Outcome};
+use proto::plant_to_uav::StateSample;
+use proto::{Key, Message, Signer, Verifier};
+
+use crate::sink::{Recorded, Sink};
+use crate::summary::TopicCount;
+
+/// Where a payload's output goes in the simulated world.
+pub enum Routed {
+    /// A velocity command for the plant.
+    Command([f64; 3]),
+    /// A sealed heartbeat for the air.
+    Heartbeat(Vec<u8>),
+    /// A sealed status report for the GCS.
+    Status(Vec<u8>),
+}
+
+/// A UAV of the simulation.
+pub struct Node {
+    /// The payload core.
+    pub payload: Payload,
+    signer: Signer,
+    verifier: Verifier,
+    last_position: Option<[f64; 3]>,
+    /// Horizontal distance flown (m).
+    pub path_length_m: f64,
+}
+
+impl Node {
+    /// A node for scenario UAV `u`.
+    pub fn new(u: &scenario::Uav, key: Option<Key>) -> Result<Self> {
+        let mut config = PayloadConfig::new(u.id);
+        config.priority = u.priority;
+        Ok(Self {
+            payload: Payload::new(config).with_context(|| format!("payload of UAV {}", u.id))?,
+            signer: Signer::new(u.id, key.clone()),
+            verifier: Verifier::new(key, Default::default()),
+            last_position: None,
+            path_length_m: 0.0,
+        })
+    }
+
+    /// Mission cycles done (patrol cycles; 1 for a goto that arrived).
+    pub fn cycles_done(&self) -> u32 {
+        self.payload.status().patrol_cycles_done
+    }
+
+    /// The mission is flown (used when the scenario never recovers).
+    pub fn mission_done(&self) -> bool {
+        self.cycles_done() >= 1
+    }
+
+    /// A datagram arrived over the radio or from the GCS.
+    pub fn receive(
+        &mut self,
+        t: f64,
+        now_us: u64,
+        bytes: &[u8],
+        sink: &mut dyn Sink,
+        counts: &mut BTreeMap<String, TopicCount>,
+    ) {
+        match self.verifier.open(now_us, bytes) {
+            Ok((header, Message::Heartbeat(hb))) => {
+                self.payload.handle_heartbeat(t, header.sender, &hb)
+            }
+            Ok((_, Message::Gcs(command))) => self.payload.handle_gcs(t, &command),
+            Ok(_) => {}
+            Err(reject) => {
+                let topic = match proto::decode(bytes) {
+                    Ok((_, Message::Gcs(_))) => "gcs_command",
+                    _ => "heartbeat",
+                };
+                counts.entry(topic.into()).or_default().rejected += 1;
+                sink.record(t, Recorded::Rejected {
+                    receiver: Some(self.payload.id()),
+                    reason: reject.to_string(),
+                    bytes,
+                });
+            }
+        }
+        self.payload.set_rejections(*self.verifier.counters());
+    }
+
+    /// A state sample: step the payload and collect what it sends.
+    pub fn step(
+        &mut self,
+        t: f64,
+        now_us: u64,
+        sample: StateSample,
+        sink: &mut dyn Sink,
+        counts: &mut BTreeMap<String, TopicCount>,
+    ) -> Vec<Routed> {
+        if let Some(last) = self.last_position {
+            self.path_length_m += (sample.position[0] - last[0]).hypot(sample.position[1] - last[1]);
+        }
+        self.last_position = Some(sample.position);
+        let id = self.payload.id();
+        self.payload.handle_state(t, sample);
+        self.payload.handle_timeout(t);
+        let mut out = Vec::new();
+        while let Some(tx) = self.payload.poll_transmit() {
+            match tx {
+                Transmit::Command(command) => {
+                    sink.record(t, Recorded::Command { id, command: &command });
+                    counts.entry("velocity_command".into()).or_default().sent += 1;
+                    out.push(Routed::Command(command.velocity));
+                }
+                Transmit::Heartbeat(heartbeat) => {
+                    match self.signer.seal(now_us, &Message::Heartbeat(heartbeat.clone())) {
+                        Ok(bytes) => {
+                            sink.record(t, Recorded::Heartbeat { id, heartbeat: &heartbeat, bytes: &bytes });
+                            counts.entry("heartbeat".into()).or_default().sent += 1;
+                            out.push(Routed::Heartbeat(bytes));
+                        }
+                        Err(e) => tracing::error!(id, error = %e, "heartbeat not sent"),
+                    }
+                }
+                Transmit::Status(status) => {
+                    match self.signer.seal(now_us, &Message::Status(status.clone())) {
+                        Ok(bytes) => {
+                            sink.record(t, Recorded::Status { id, status: &status, bytes: &bytes });
+                            counts.entry("status".into()).or_default().sent += 1;
+                            out.push(Routed::Status(bytes));
+                        }
+                        Err(e) => tracing::error!(id, error = %e, "status not sent"),
+                    }
+                }
+            }
+        }
+        while let Some(event) = self.payload.poll_event() {
+            match event {
+                Event::Decision { decision, .. } => {
+                    sink.record(t, Recorded::Decision { id, decision: &decision });
+                    counts.entry("decision".into()).or_default().sent += 1;
+                }
+                other => tracing::debug!(id, t_s = t, event = ?other, "payload"),
+            }
+        }
+        out
+    }
+}
+
+/// The air's report of one heartbeat copy, for the recorder.
+pub fn air_report(t_s: f64, from: u32, to: u32, bytes: &[u8], fate: &world::Fate) -> AirReport {
+    let seq = proto::decode(bytes).map_or(0, |(h, _)| h.seq);
+    let outcome = match fate {
+        world::Fate::Deliver { latency_s } => Outcome::Delivered {
+            latency_ms: (*latency_s * 1e3) as f32,
+        },
+        world::Fate::Drop(reason) => Outcome::Dropped(crate::models::drop_reason(*reason)),
+    };
+    AirReport { t_s, from, to, seq, outcome }
+}
