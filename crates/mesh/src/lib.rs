@@ -13,8 +13,9 @@
 //!   entry into the table at once, so the avoidance extrapolates from the freshest state it has
 //!   (up to one interval earlier than the paper's). The interval still governs the valency, the
 //!   age-based drop and what is broadcast; since the fold is a maximum, the table is the same
-//!   either way at the end of the interval. This makes Algorithm 1 linear in the entries received
-//!   (one hash look-up each) instead of a search over the N × N box.
+//!   either way at the end of the interval. The MessageBox keeps the interval's senders (the
+//!   valency), not copies of the entries. Algorithm 1 so costs one look-up per received entry
+//!   (a binary search in the id-sorted table), not a search over the paper's N × N box.
 //! - **Never older.** For one id, later GPS time wins; equal times are ordered by content, so the
 //!   table is independent of the order, duplication or loss of datagrams. Time never goes back
 //!   (`now_s` is kept monotonic), entries older than `max_age_s` are refused on arrival as they

@@ -2,7 +2,7 @@
 //!
 //! The paper stores all N heartbeats of N entries (N × N) and searches, for every id, the entry with
 //! the latest GPS time. Taking a maximum is associative and commutative, so each entry can be folded
-//! into a per-id maximum as it arrives: one hash look-up per received entry (linear in the entries
+//! into a per-id maximum as it arrives: one look-up per received entry (linear in the entries
 //! received), and the result is the same whatever the order or duplication of the heartbeats.
 
 use std::cmp::Ordering;

@@ -169,3 +169,34 @@ fn committed_corpus_matches_its_names() {
         }
     }
 }
+
+/// Replays every committed corpus file (seeds and what the fuzzer found) through the same
+/// properties as the `decode` fuzz target, without libFuzzer, so CI runs them on stable.
+#[test]
+fn committed_corpus_keeps_the_fuzz_properties() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
+    let mut files = 0;
+    for target in ["decode", "verify"] {
+        for entry in std::fs::read_dir(root.join(target)).unwrap() {
+            let bytes = std::fs::read(entry.unwrap().path()).unwrap();
+            files += 1;
+            if let Ok((h, msg)) = proto::decode(&bytes)
+                && !h.signed
+            {
+                let again = proto::encode(h.sender, h.seq, h.timestamp_us, &msg, None).unwrap();
+                assert_eq!(again, bytes);
+            }
+            let mut v = proto::Verifier::new(
+                Some(Key::from_bytes(FUZZ_KEY)),
+                proto::VerifyConfig {
+                    window_us: u64::MAX,
+                    ..Default::default()
+                },
+            );
+            if let Ok((h, _)) = v.open(0, &bytes) {
+                assert!(h.signed);
+            }
+        }
+    }
+    assert!(files >= 2 * seeds().len());
+}

@@ -141,24 +141,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
         }
         air.deliver_due(t, &air_socket);
         // Commands in (one sample after the payload decided: the link latency of a real HIL).
-        for (&id, endpoint) in endpoints.iter_mut() {
-            loop {
-                match endpoint.try_recv_command() {
-                    Ok(Some(c)) => {
-                        counters.commands_received += 1;
-                        if plant.set_command(id, c.velocity).is_ok() {
-                            let cmd = proto::uav_to_plant::VelocityCommand { t_s: c.t_s, velocity: c.velocity };
-                            tap.send(&Message::Command(cmd), Some(id));
-                        }
-                    }
-                    Ok(None) => break,
-                    Err(e) => {
-                        tracing::warn!(id, error = %e, "command link");
-                        break;
-                    }
-                }
-            }
-        }
+        drain_commands(&mut endpoints, &mut plant, &mut tap, &mut counters);
         // States out.
         for (&id, endpoint) in endpoints.iter_mut() {
             let Some(s) = plant.reported_state(id) else { continue };
@@ -175,6 +158,8 @@ pub fn run(args: PlantArgs) -> Result<()> {
         plant.step();
         counters.steps += 1;
     }
+    // The payloads stop first: what they sent last is still applied and recorded.
+    drain_commands(&mut endpoints, &mut plant, &mut tap, &mut counters);
     counters.tapped = tap.sent;
     counters.air = air.counters;
     tracing::info!(?counters, "plant stopping");
@@ -183,6 +168,32 @@ pub fn run(args: PlantArgs) -> Result<()> {
             .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(())
+}
+
+fn drain_commands(
+    endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
+    plant: &mut world::Plant,
+    tap: &mut Tap,
+    counters: &mut PlantCounters,
+) {
+    for (&id, endpoint) in endpoints.iter_mut() {
+        loop {
+            match endpoint.try_recv_command() {
+                Ok(Some(c)) => {
+                    counters.commands_received += 1;
+                    if plant.set_command(id, c.velocity).is_ok() {
+                        let cmd = proto::uav_to_plant::VelocityCommand { t_s: c.t_s, velocity: c.velocity };
+                        tap.send(&Message::Command(cmd), Some(id));
+                    }
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    tracing::warn!(id, error = %e, "command link");
+                    break;
+                }
+            }
+        }
+    }
 }
 
 /// Copies to the recorder, signed as the UAV they concern (states, commands) or as the air.

@@ -136,6 +136,7 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     gcs_args.extend(counters_arg("gcs"));
     procs.push(Proc::spawn(Role::Gcs, "gcs".into(), &bins.gcs, &gcs_args, &logs)?);
 
+    write_processes(out, &procs, &namespace, &layout)?;
     let mut notes = Vec::new();
     let mut progress = progress::Progress::new(&layout, scenario.duration_s);
     // Wall-time budget: the scenario's duration at this speed, plus start-up slack.
@@ -192,6 +193,32 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     crate::sim::write_summary(out, &summary)?;
     crate::report::write_plots(out, &scenario, &mcap);
     Ok(summary)
+}
+
+/// OUT/processes.json: every child's role and pid, the namespace and the ports, for a person
+/// (or a test) who wants to look at or kill one process of the run.
+fn write_processes(out: &Path, procs: &[Proc], namespace: &link::Namespace, layout: &net::RunLayout) -> Result<()> {
+    let list: Vec<serde_json::Value> = procs
+        .iter()
+        .map(|p| {
+            let uav = match p.role {
+                Role::Payload(id) => Some(id),
+                _ => None,
+            };
+            serde_json::json!({ "name": p.name, "pid": p.pid(), "uav": uav })
+        })
+        .collect();
+    let doc = serde_json::json!({
+        "namespace": namespace.to_string(),
+        "air": layout.air.to_string(),
+        "bridge": layout.bridge.to_string(),
+        "recorder": layout.recorder.to_string(),
+        "downlink": layout.downlink.to_string(),
+        "uplink": layout.uplink.to_string(),
+        "processes": list,
+    });
+    let path = out.join("processes.json");
+    fs::write(&path, serde_json::to_vec_pretty(&doc)?).with_context(|| format!("writing {}", path.display()))
 }
 
 /// Stops everything: payloads and GCS first, then the plant, the recorder last (so it records

@@ -15,7 +15,13 @@ fuzz_target!(|data: &[u8]| {
             assert_eq!(again, data, "encoding is canonical");
         }
     }
-    let mut v = Verifier::new(None, VerifyConfig { window_us: u64::MAX, ..Default::default() });
+    let mut v = Verifier::new(
+        None,
+        VerifyConfig {
+            window_us: u64::MAX,
+            ..Default::default()
+        },
+    );
     let opened = v.open(0, data);
     assert_eq!(opened.is_ok(), decoded.is_ok());
     if opened.is_ok() {

@@ -9,7 +9,10 @@ use proto::{Key, Reject, TAG_LEN, Verifier, VerifyConfig};
 const KEY: [u8; 32] = [0x42; 32];
 
 fuzz_target!(|data: &[u8]| {
-    let config = VerifyConfig { window_us: u64::MAX, ..Default::default() };
+    let config = VerifyConfig {
+        window_us: u64::MAX,
+        ..Default::default()
+    };
     let mut v = Verifier::new(Some(Key::from_bytes(KEY)), config);
     let raw = v.open(0, data);
     if let Ok((h, _)) = &raw {
