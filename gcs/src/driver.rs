@@ -4,9 +4,9 @@
 use std::io::{BufRead, IsTerminal};
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Sender, channel};
-use std::sync::Arc;
 use std::thread;
 use std::time::{Duration, Instant};
 
@@ -55,7 +55,12 @@ enum Inbound {
 }
 
 /// Runs the GCS; `Ok(true)` when every UAV landed.
-pub fn run(args: Args, scenario: scenario::Scenario, key: Option<proto::Key>, stop: Arc<AtomicBool>) -> Result<bool> {
+pub fn run(
+    args: Args,
+    scenario: scenario::Scenario,
+    key: Option<proto::Key>,
+    stop: Arc<AtomicBool>,
+) -> Result<bool> {
     if !(args.speed.is_finite() && args.speed > 0.0) {
         bail!("--speed {}: must be a positive number", args.speed);
     }
@@ -87,7 +92,10 @@ pub fn run(args: Args, scenario: scenario::Scenario, key: Option<proto::Key>, st
             break;
         }
         let now_s = gcs.clock.now_s();
-        let wait = gcs.clock.wall_for(gcs.timeline.poll_timeout() - now_s).min(Duration::from_millis(100));
+        let wait = gcs
+            .clock
+            .wall_for(gcs.timeline.poll_timeout() - now_s)
+            .min(Duration::from_millis(100));
         match inbox.recv_timeout(wait) {
             Ok(Inbound::Datagram(bytes)) => gcs.receive(&bytes),
             Ok(Inbound::Typed(line)) => match manual::parse(&line) {
@@ -139,7 +147,11 @@ pub fn run(args: Args, scenario: scenario::Scenario, key: Option<proto::Key>, st
         eprintln!(
             "gcs: not every UAV landed (phase {:?}{})",
             gcs.timeline.phase(),
-            if lost.is_empty() { String::new() } else { format!(", lost: {lost:?}") }
+            if lost.is_empty() {
+                String::new()
+            } else {
+                format!(", lost: {lost:?}")
+            }
         );
     }
     Ok(landed)
@@ -188,14 +200,16 @@ impl Gcs {
 }
 
 fn spawn_receiver(socket: UdpSocket, tx: Sender<Inbound>) -> Result<()> {
-    thread::Builder::new().name("uplink".into()).spawn(move || {
-        let mut buf = vec![0u8; net::MAX_DATAGRAM];
-        while let Ok((n, _)) = socket.recv_from(&mut buf) {
-            if tx.send(Inbound::Datagram(buf[..n].to_vec())).is_err() {
-                return;
+    thread::Builder::new()
+        .name("uplink".into())
+        .spawn(move || {
+            let mut buf = vec![0u8; net::MAX_DATAGRAM];
+            while let Ok((n, _)) = socket.recv_from(&mut buf) {
+                if tx.send(Inbound::Datagram(buf[..n].to_vec())).is_err() {
+                    return;
+                }
             }
-        }
-    })?;
+        })?;
     Ok(())
 }
 

@@ -25,7 +25,10 @@ pub fn parse(line: &str) -> Result<(Target, Command), String> {
         [] | ["all"] => Target::All,
         ids => Target::Ids(
             ids.iter()
-                .map(|w| w.parse::<u32>().map_err(|_| format!("{w:?} is not a UAV id")))
+                .map(|w| {
+                    w.parse::<u32>()
+                        .map_err(|_| format!("{w:?} is not a UAV id"))
+                })
                 .collect::<Result<_, _>>()?,
         ),
     };
@@ -38,7 +41,10 @@ mod tests {
 
     #[test]
     fn typed_commands_parse() {
-        assert_eq!(parse("land 113 112"), Ok((Target::Ids(vec![113, 112]), Command::Land)));
+        assert_eq!(
+            parse("land 113 112"),
+            Ok((Target::Ids(vec![113, 112]), Command::Land))
+        );
         assert_eq!(parse("hold all"), Ok((Target::All, Command::Hold)));
         assert_eq!(parse("launch"), Ok((Target::All, Command::Launch)));
         assert!(parse("fly 1").unwrap_err().contains("unknown command"));

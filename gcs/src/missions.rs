@@ -34,7 +34,7 @@ pub fn missions(scenario: &Scenario, mission_id: u32) -> Vec<MissionParams> {
             },
             patrol_cycles: scenario.gcs.recover_after_patrols.unwrap_or(0),
             priority: u.priority,
-            avoidance: avoidance.clone(),
+            avoidance,
             cruise_altitude_m: u.altitude_m.unwrap_or(p.cruise_altitude_m),
             climb_rate_mps: p.climb_rate_mps,
             heartbeat_hz: p.heartbeat_hz,

@@ -97,7 +97,10 @@ pub struct Timeline {
 impl Timeline {
     /// A timeline for these missions (one per UAV), starting at sim time `now_s`.
     pub fn new(config: TimelineConfig, missions: Vec<MissionParams>, now_s: f64) -> Self {
-        let uavs = missions.iter().map(|m| (m.uav_id, UavView::default())).collect();
+        let uavs = missions
+            .iter()
+            .map(|m| (m.uav_id, UavView::default()))
+            .collect();
         let missions = missions.into_iter().map(|m| (m.uav_id, m)).collect();
         Self {
             config,
@@ -120,12 +123,18 @@ impl Timeline {
 
     /// The latest status of every UAV (`None`: never heard).
     pub fn statuses(&self) -> impl Iterator<Item = (u32, Option<&UavStatus>, bool)> {
-        self.uavs.iter().map(|(id, v)| (*id, v.status.as_ref(), v.lost))
+        self.uavs
+            .iter()
+            .map(|(id, v)| (*id, v.status.as_ref(), v.lost))
     }
 
     /// UAVs that were lost (silent for `lost_after_s`) and not heard again.
     pub fn lost(&self) -> Vec<u32> {
-        self.uavs.iter().filter(|(_, v)| v.lost).map(|(id, _)| *id).collect()
+        self.uavs
+            .iter()
+            .filter(|(_, v)| v.lost)
+            .map(|(id, _)| *id)
+            .collect()
     }
 
     /// True when every UAV that is not lost has landed.
@@ -140,11 +149,14 @@ impl Timeline {
         let Some(view) = self.uavs.get_mut(&sender) else {
             return; // not part of this mission
         };
-        view.status = Some(status.clone());
+        view.status = Some(*status);
         view.last_heard_s = Some(now_s);
         if view.lost {
             view.lost = false;
-            self.events.push_back(GcsEvent::UavBack { t_s: now_s, id: sender });
+            self.events.push_back(GcsEvent::UavBack {
+                t_s: now_s,
+                id: sender,
+            });
         }
         self.advance(now_s);
     }
@@ -215,7 +227,9 @@ impl Timeline {
                 Phase::Params => {
                     let ok = self.everyone(|s| s.mission_id != 0);
                     let ids_ok = self.active().all(|(id, s)| {
-                        self.missions.get(id).is_some_and(|m| m.mission_id == s.mission_id)
+                        self.missions
+                            .get(id)
+                            .is_some_and(|m| m.mission_id == s.mission_id)
                     });
                     (ok && ids_ok).then_some(Phase::Launch)
                 }
@@ -226,7 +240,9 @@ impl Timeline {
                     .everyone(|s| s.mode != UavMode::Launch && s.mode != UavMode::Ground)
                     .then_some(Phase::Recover),
                 Phase::Recover => self
-                    .everyone(|s| matches!(s.mode, UavMode::Recover | UavMode::Land | UavMode::Landed))
+                    .everyone(|s| {
+                        matches!(s.mode, UavMode::Recover | UavMode::Land | UavMode::Landed)
+                    })
                     .then_some(Phase::Land),
                 Phase::Land => self.all_landed_or_lost().then_some(Phase::Done),
                 Phase::Done => None,
@@ -234,15 +250,18 @@ impl Timeline {
             let Some(next) = next else { break };
             self.phase = next;
             self.current = Current::None;
-            self.events.push_back(GcsEvent::PhaseChanged { t_s: now_s, phase: next });
+            self.events.push_back(GcsEvent::PhaseChanged {
+                t_s: now_s,
+                phase: next,
+            });
         }
         self.choose_command(now_s);
     }
 
     fn all_landed_or_lost(&self) -> bool {
-        self.uavs.values().all(|v| {
-            v.lost || matches!(v.status.as_ref().map(|s| s.mode), Some(UavMode::Landed))
-        })
+        self.uavs
+            .values()
+            .all(|v| v.lost || matches!(v.status.as_ref().map(|s| s.mode), Some(UavMode::Landed)))
     }
 
     /// Decides the command of the current phase once its condition holds.
@@ -254,10 +273,7 @@ impl Timeline {
         let command = match self.phase {
             Phase::Params => {
                 let missions: Vec<MissionParams> = self.missions.values().cloned().collect();
-                let per_uav = missions
-                    .into_iter()
-                    .map(|m| (self.take_seq(), m))
-                    .collect();
+                let per_uav = missions.into_iter().map(|m| (self.take_seq(), m)).collect();
                 self.current = Current::Missions(per_uav);
                 self.send_now(now_s);
                 return;
@@ -269,9 +285,9 @@ impl Timeline {
                 due.then_some(Command::StartMission)
             }
             Phase::Recover => {
-                let cycles_done = c.recover_after_cycles.is_some_and(|n| {
-                    self.everyone(|s| s.patrol_cycles_done >= n)
-                });
+                let cycles_done = c
+                    .recover_after_cycles
+                    .is_some_and(|n| self.everyone(|s| s.patrol_cycles_done >= n));
                 let due = c.recover_at_s.is_some_and(|t| now_s >= t);
                 (cycles_done || due).then_some(Command::Recover)
             }
@@ -307,7 +323,10 @@ impl Timeline {
             Current::None => {}
             Current::Missions(per_uav) => {
                 for (seq, m) in per_uav {
-                    let acked = self.uavs.get(&m.uav_id).and_then(|v| v.status.as_ref())
+                    let acked = self
+                        .uavs
+                        .get(&m.uav_id)
+                        .and_then(|v| v.status.as_ref())
                         .is_some_and(|s| s.mission_id == m.mission_id);
                     if !acked {
                         self.outbox.push_back(GcsCommand {

@@ -38,7 +38,11 @@ impl SwarmView {
     /// The table, with ANSI "clear screen" in front.
     pub fn render(&self, now_s: f64, timeline: &Timeline) -> String {
         let mut out = String::from("\x1b[2J\x1b[H");
-        let _ = writeln!(out, "swarm-hil GCS   sim t = {now_s:7.1} s   phase {:?}", timeline.phase());
+        let _ = writeln!(
+            out,
+            "swarm-hil GCS   sim t = {now_s:7.1} s   phase {:?}",
+            timeline.phase()
+        );
         let _ = writeln!(
             out,
             "{:>6}  {:<9} {:>8} {:>8} {:>6} {:>7} {:>7} {:>8}",

@@ -72,10 +72,16 @@ pub fn analyze(messages: &[RecordedMessage], scenario: &scenario::Scenario) -> A
         if !(m.topic.starts_with("/plant/") && m.topic.ends_with("/state")) {
             continue;
         }
-        let Ok(sample) = m.json::<proto::plant_to_uav::StateSample>() else { continue };
+        let Ok(sample) = m.json::<proto::plant_to_uav::StateSample>() else {
+            continue;
+        };
         if instant != Some(m.log_time_ns) {
             if let Some(t) = instant {
-                a.observe_instant(t as f64 * 1e-9, &mut batch, instants % SERIES_STRIDE == 0);
+                a.observe_instant(
+                    t as f64 * 1e-9,
+                    &mut batch,
+                    instants.is_multiple_of(SERIES_STRIDE),
+                );
                 instants += 1;
             }
             instant = Some(m.log_time_ns);
@@ -86,12 +92,13 @@ pub fn analyze(messages: &[RecordedMessage], scenario: &scenario::Scenario) -> A
             *a.path_length_m.entry(id).or_default() += (pos[0] - last[0]).hypot(pos[1] - last[1]);
         }
         a.tracks.entry(id).or_default().push([pos[0], pos[1]]);
-        if let Some(o) = &obstacles {
-            if pos[2] > 0.2 {
-                let c = o.clearance(glam::DVec2::new(pos[0], pos[1]));
-                if c.is_finite() {
-                    a.min_obstacle_clearance_m = Some(a.min_obstacle_clearance_m.map_or(c, |m| m.min(c)));
-                }
+        if let Some(o) = &obstacles
+            && pos[2] > 0.2
+        {
+            let c = o.clearance(glam::DVec2::new(pos[0], pos[1]));
+            if c.is_finite() {
+                a.min_obstacle_clearance_m =
+                    Some(a.min_obstacle_clearance_m.map_or(c, |m| m.min(c)));
             }
         }
     }

@@ -91,25 +91,41 @@ fn init_logging() {
 
 fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Command::Sim { scenario, seed, out, key } => {
+        Command::Sim {
+            scenario,
+            seed,
+            out,
+            key,
+        } => {
             let scenario = crate::load_scenario(&scenario)?;
             let seed = seed.unwrap_or(scenario.seed);
             let key = match key {
                 Some(path) => net::read_key(&path)?,
                 None => crate::sim::key_from_seed(seed),
             };
-            let options = SimOptions { seed: Some(seed), key: Some(key) };
+            let options = SimOptions {
+                seed: Some(seed),
+                key: Some(key),
+            };
             let summary = crate::sim::simulate_to_dir(&scenario, &options, &out)?;
             print!("{}", summary.verdict());
             println!("wrote {}", out.display());
-            Ok(if summary.passed() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+            Ok(if summary.passed() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            })
         }
         Command::Run(args) => {
             let out = args.out.clone();
             let summary = crate::run::run(args)?;
             print!("{}", summary.verdict());
             println!("wrote {}", out.display());
-            Ok(if summary.passed() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+            Ok(if summary.passed() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            })
         }
         Command::Scenarios => {
             for name in scenario::builtin_names() {
@@ -118,18 +134,18 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Scenario { command: ScenarioCommand::Show { name } } => {
-            match scenario::builtin_source(&name) {
-                Some(text) => {
-                    print!("{text}");
-                    Ok(ExitCode::SUCCESS)
-                }
-                None => anyhow::bail!(
-                    "no built-in scenario {name:?} (built in: {})",
-                    scenario::builtin_names().join(", ")
-                ),
+        Command::Scenario {
+            command: ScenarioCommand::Show { name },
+        } => match scenario::builtin_source(&name) {
+            Some(text) => {
+                print!("{text}");
+                Ok(ExitCode::SUCCESS)
             }
-        }
+            None => anyhow::bail!(
+                "no built-in scenario {name:?} (built in: {})",
+                scenario::builtin_names().join(", ")
+            ),
+        },
         Command::Check { scenario } => check(&scenario),
         Command::Plant(args) => {
             crate::plant::run(args)?;

@@ -72,8 +72,17 @@ impl<W: Write + Seek> McapSink<W> {
             errors: 0,
         };
         // The scenario goes into the recording, so `hil replay` needs nothing but the file.
-        let meta = ScenarioRecord { name: &scenario.name, toml: scenario.to_toml() };
-        sink.json(SCENARIO_TOPIC, schemas::SCENARIO.0, &schemas::SCENARIO.1, 0, &meta);
+        let meta = ScenarioRecord {
+            name: &scenario.name,
+            toml: scenario.to_toml(),
+        };
+        sink.json(
+            SCENARIO_TOPIC,
+            schemas::SCENARIO.0,
+            &schemas::SCENARIO.1,
+            0,
+            &meta,
+        );
         sink
     }
 
@@ -106,7 +115,14 @@ impl<W: Write + Seek> McapSink<W> {
         self.errors += 1;
     }
 
-    fn json<T: Serialize + ?Sized>(&mut self, topic: &str, name: &str, schema: &record::JsonSchema, t_ns: u64, msg: &T) {
+    fn json<T: Serialize + ?Sized>(
+        &mut self,
+        topic: &str,
+        name: &str,
+        schema: &record::JsonSchema,
+        t_ns: u64,
+        msg: &T,
+    ) {
         if let Err(e) = self.recorder.write_json(topic, name, schema, t_ns, msg) {
             self.fail(&e);
         }
@@ -122,20 +138,29 @@ impl<W: Write + Seek> McapSink<W> {
     fn scene(&mut self, t_ns: u64) {
         if self.last_tf_ns.is_none_or(|l| t_ns >= l + TF_PERIOD_NS) {
             self.last_tf_ns = Some(t_ns);
-            let frames: Vec<(String, [f64; 3])> =
-                self.positions.iter().map(|(id, p)| (format!("uav{id}"), *p)).collect();
+            let frames: Vec<(String, [f64; 3])> = self
+                .positions
+                .iter()
+                .map(|(id, p)| (format!("uav{id}"), *p))
+                .collect();
             if let Err(e) = self.recorder.write_frame_transforms(t_ns, &frames) {
                 self.fail(&e);
             }
         }
-        if self.last_scene_ns.is_none_or(|l| t_ns >= l + SCENE_PERIOD_NS) {
+        if self
+            .last_scene_ns
+            .is_none_or(|l| t_ns >= l + SCENE_PERIOD_NS)
+        {
             self.last_scene_ns = Some(t_ns);
             let uavs: Vec<(u32, [f64; 3], f64)> = self
                 .positions
                 .iter()
                 .map(|(id, p)| (*id, *p, self.safe_radius_m))
                 .collect();
-            if let Err(e) = self.recorder.write_scene_update(t_ns, &uavs, &self.obstacles) {
+            if let Err(e) = self
+                .recorder
+                .write_scene_update(t_ns, &uavs, &self.obstacles)
+            {
                 self.fail(&e);
             }
         }
@@ -150,32 +175,86 @@ impl<W: Write + Seek> Sink for McapSink<W> {
                 // A new sampling instant: draw the previous one's positions first.
                 self.scene(t_ns);
                 self.positions.insert(id, sample.position);
-                self.json(&topics::plant_state(id), schemas::STATE.0, &schemas::STATE.1, t_ns, sample);
+                self.json(
+                    &topics::plant_state(id),
+                    schemas::STATE.0,
+                    &schemas::STATE.1,
+                    t_ns,
+                    sample,
+                );
             }
-            Recorded::Command { id, command } => {
-                self.json(&topics::uav_cmd(id), schemas::COMMAND.0, &schemas::COMMAND.1, t_ns, command)
-            }
-            Recorded::Heartbeat { id, heartbeat, bytes } => {
-                self.json(&topics::uav_heartbeat(id), schemas::HEARTBEAT.0, &schemas::HEARTBEAT.1, t_ns, heartbeat);
+            Recorded::Command { id, command } => self.json(
+                &topics::uav_cmd(id),
+                schemas::COMMAND.0,
+                &schemas::COMMAND.1,
+                t_ns,
+                command,
+            ),
+            Recorded::Heartbeat {
+                id,
+                heartbeat,
+                bytes,
+            } => {
+                self.json(
+                    &topics::uav_heartbeat(id),
+                    schemas::HEARTBEAT.0,
+                    &schemas::HEARTBEAT.1,
+                    t_ns,
+                    heartbeat,
+                );
                 self.raw(t_ns, bytes);
             }
             Recorded::Status { id, status, bytes } => {
-                self.json(&topics::uav_status(id), schemas::STATUS.0, &schemas::STATUS.1, t_ns, status);
+                self.json(
+                    &topics::uav_status(id),
+                    schemas::STATUS.0,
+                    &schemas::STATUS.1,
+                    t_ns,
+                    status,
+                );
                 self.raw(t_ns, bytes);
             }
             Recorded::Gcs { command, bytes } => {
-                self.json(topics::GCS_COMMAND, schemas::GCS.0, &schemas::GCS.1, t_ns, command);
+                self.json(
+                    topics::GCS_COMMAND,
+                    schemas::GCS.0,
+                    &schemas::GCS.1,
+                    t_ns,
+                    command,
+                );
                 self.raw(t_ns, bytes);
             }
-            Recorded::Air(report) => {
-                self.json(topics::AIR_DELIVERY, schemas::AIR.0, &schemas::AIR.1, t_ns, report)
-            }
-            Recorded::Decision { id, decision } => {
-                self.json(&topics::uav_decision(id), schemas::DECISION.0, &schemas::DECISION.1, t_ns, decision)
-            }
-            Recorded::Rejected { receiver, reason, bytes } => {
-                let r = RejectedRecord { receiver, reason: &reason, len: bytes.len() };
-                self.json(topics::NET_REJECTED, schemas::REJECTED.0, &schemas::REJECTED.1, t_ns, &r);
+            Recorded::Air(report) => self.json(
+                topics::AIR_DELIVERY,
+                schemas::AIR.0,
+                &schemas::AIR.1,
+                t_ns,
+                report,
+            ),
+            Recorded::Decision { id, decision } => self.json(
+                &topics::uav_decision(id),
+                schemas::DECISION.0,
+                &schemas::DECISION.1,
+                t_ns,
+                decision,
+            ),
+            Recorded::Rejected {
+                receiver,
+                reason,
+                bytes,
+            } => {
+                let r = RejectedRecord {
+                    receiver,
+                    reason: &reason,
+                    len: bytes.len(),
+                };
+                self.json(
+                    topics::NET_REJECTED,
+                    schemas::REJECTED.0,
+                    &schemas::REJECTED.1,
+                    t_ns,
+                    &r,
+                );
                 self.raw(t_ns, bytes);
             }
         }

@@ -49,7 +49,11 @@ pub fn air_config(scenario: &Scenario, seed: u64) -> world::AirConfig {
                 loss: *loss,
                 extra_latency_ms: 0.0,
             }),
-            scenario::Fault::Latency { from_s, to_s, extra_ms } => faults.push(world::LinkFault {
+            scenario::Fault::Latency {
+                from_s,
+                to_s,
+                extra_ms,
+            } => faults.push(world::LinkFault {
                 from_s: *from_s,
                 to_s: *to_s,
                 loss: 0.0,

@@ -54,9 +54,21 @@ pub fn run(args: RecordArgs) -> Result<()> {
     let key = crate::key_from_args(args.key.as_deref(), args.no_key)?;
     let stop = crate::stop_flag()?;
     let (tx, inbox) = channel();
-    spawn_receiver("tap", net::unicast(args.listen).with_context(|| format!("recorder socket {}", args.listen))?, tx.clone())?;
-    spawn_receiver("downlink", net::multicast_receiver(args.downlink, args.interface)?, tx.clone())?;
-    spawn_receiver("uplink", net::multicast_receiver(args.uplink, args.interface)?, tx)?;
+    spawn_receiver(
+        "tap",
+        net::unicast(args.listen).with_context(|| format!("recorder socket {}", args.listen))?,
+        tx.clone(),
+    )?;
+    spawn_receiver(
+        "downlink",
+        net::multicast_receiver(args.downlink, args.interface)?,
+        tx.clone(),
+    )?;
+    spawn_receiver(
+        "uplink",
+        net::multicast_receiver(args.uplink, args.interface)?,
+        tx,
+    )?;
     let recorder = record::create_file(&args.out, record::RecorderConfig::default())
         .with_context(|| format!("creating {}", args.out.display()))?;
     let mut sink = McapSink::new(recorder, &scenario);
@@ -119,7 +131,14 @@ impl Decoder {
                     self.undecodable += 1;
                 }
                 let t = self.t_s;
-                sink.record(t, Recorded::Rejected { receiver: None, reason: reject.to_string(), bytes });
+                sink.record(
+                    t,
+                    Recorded::Rejected {
+                        receiver: None,
+                        reason: reject.to_string(),
+                        bytes,
+                    },
+                );
                 return;
             }
         };
@@ -133,14 +152,29 @@ impl Decoder {
         match &message {
             Message::State(sample) => sink.record(t, Recorded::State { id, sample }),
             Message::Command(command) => sink.record(t, Recorded::Command { id, command }),
-            Message::Heartbeat(heartbeat) => sink.record(t, Recorded::Heartbeat { id, heartbeat, bytes }),
+            Message::Heartbeat(heartbeat) => sink.record(
+                t,
+                Recorded::Heartbeat {
+                    id,
+                    heartbeat,
+                    bytes,
+                },
+            ),
             Message::Status(status) => sink.record(t, Recorded::Status { id, status, bytes }),
             Message::Gcs(command) => sink.record(t, Recorded::Gcs { command, bytes }),
             Message::Air(report) => sink.record(t, Recorded::Air(report)),
-            Message::Decision(trace) => match serde_json::from_str::<avoid::Decision>(&trace.json) {
-                Ok(decision) => sink.record(trace.t_s, Recorded::Decision { id, decision: &decision }),
-                Err(e) => tracing::warn!(id, error = %e, "decision trace does not parse"),
-            },
+            Message::Decision(trace) => {
+                match serde_json::from_str::<avoid::Decision>(&trace.json) {
+                    Ok(decision) => sink.record(
+                        trace.t_s,
+                        Recorded::Decision {
+                            id,
+                            decision: &decision,
+                        },
+                    ),
+                    Err(e) => tracing::warn!(id, error = %e, "decision trace does not parse"),
+                }
+            }
             Message::BridgeHello(_) => {}
         }
     }

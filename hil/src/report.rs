@@ -40,14 +40,21 @@ fn try_write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) -> an
         .collect();
     let title = format!("{}: flight paths", scenario.name);
     plots::flight_paths(
-        &plots::FlightPlot { title: &title, tracks: &tracks, obstacles: &obstacles },
+        &plots::FlightPlot {
+            title: &title,
+            tracks: &tracks,
+            obstacles: &obstacles,
+        },
         &out.join("flight_paths.png"),
         &out.join("flight_paths.svg"),
     )?;
     let series: Vec<plots::SeparationSeries> = a
         .pair_series
         .iter()
-        .map(|(pair, points)| plots::SeparationSeries { pair: *pair, points: points.clone() })
+        .map(|(pair, points)| plots::SeparationSeries {
+            pair: *pair,
+            points: points.clone(),
+        })
         .collect();
     let title = format!("{}: horizontal separation of every pair", scenario.name);
     plots::separation(

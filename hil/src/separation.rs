@@ -67,7 +67,11 @@ impl SeparationTracker {
                 let d = (pa[0] - pb[0]).hypot(pa[1] - pb[1]);
                 let pair = (a.min(b), a.max(b));
                 if self.min.as_ref().is_none_or(|m| d < m.horizontal) {
-                    self.min = Some(MinSeparation { horizontal: d, pair, t_s });
+                    self.min = Some(MinSeparation {
+                        horizontal: d,
+                        pair,
+                        t_s,
+                    });
                 }
                 if d < self.safe_distance_m {
                     still_open.push(pair);
@@ -86,8 +90,10 @@ impl SeparationTracker {
                 }
             }
         }
-        let (keep, done): (Vec<_>, Vec<_>) =
-            self.open.drain(..).partition(|v| still_open.contains(&v.pair));
+        let (keep, done): (Vec<_>, Vec<_>) = self
+            .open
+            .drain(..)
+            .partition(|v| still_open.contains(&v.pair));
         self.open = keep;
         self.closed.extend(done);
     }
@@ -105,7 +111,11 @@ impl SeparationTracker {
     /// Every violation so far, open ones included, in order of start.
     pub fn violations(&self) -> Vec<Violation> {
         let mut all: Vec<Violation> = self.closed.iter().chain(&self.open).cloned().collect();
-        all.sort_by(|a, b| a.t_start_s.total_cmp(&b.t_start_s).then(a.pair.cmp(&b.pair)));
+        all.sort_by(|a, b| {
+            a.t_start_s
+                .total_cmp(&b.t_start_s)
+                .then(a.pair.cmp(&b.pair))
+        });
         all
     }
 }

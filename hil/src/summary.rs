@@ -88,7 +88,11 @@ impl Summary {
             self.duration_s,
             landed,
             self.uavs.len(),
-            if self.all_completed { "completed" } else { "NOT completed" },
+            if self.all_completed {
+                "completed"
+            } else {
+                "NOT completed"
+            },
         );
         match &self.min_separation_m {
             Some(m) => {

@@ -3,6 +3,7 @@
 use std::collections::VecDeque;
 
 use proto::uav_to_uav::{Entry, status};
+use serde::{Deserialize, Serialize};
 
 use crate::error::ConfigError;
 use crate::message_box::{self, MessageBox};
@@ -16,8 +17,9 @@ pub const MAX_OTHERS: usize = u16::MAX as usize - 1;
 /// Own entries remembered to tell relayed copies of them from another board's entries.
 const OWN_HISTORY: usize = 256;
 
-/// Parameters of the fusion.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Parameters of the fusion (serde: for scenario and payload config files; unknown keys are errors).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FusionConfig {
     /// Entries whose GPS time is older than this (s) are dropped, and refused on arrival.
     pub max_age_s: f64,

@@ -1,8 +1,11 @@
 //! What [`Fusion::receive`](crate::Fusion::receive) and
-//! [`Fusion::end_interval`](crate::Fusion::end_interval) did, for logs, status bits and replay.
+//! [`Fusion::end_interval`](crate::Fusion::end_interval) did, for logs, status bits and replay
+//! (serializable, so a driver can record them).
+
+use serde::Serialize;
 
 /// Another board uses this UAV's id (sets [`status::DUPLICATE_ID`](proto::uav_to_uav::status)).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub enum DuplicateId {
     /// A datagram claims to come from this UAV's id but is not this UAV's own broadcast.
     SenderIsOwnId,
@@ -14,7 +17,7 @@ pub enum DuplicateId {
 }
 
 /// Outcome of one received heartbeat datagram, entry by entry.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct ReceiveReport {
     /// Entries that became the latest known information for their id.
     pub updated: usize,
@@ -39,7 +42,7 @@ pub struct ReceiveReport {
 }
 
 /// Outcome of one heartbeat interval.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct IntervalReport {
     /// Distinct direct senders heard during the interval.
     pub valency: u16,

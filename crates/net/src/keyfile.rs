@@ -94,9 +94,15 @@ mod tests {
         let _ = fs::remove_file(&path);
         let key = generate_key().unwrap();
         write_key(&path, &key).unwrap();
-        assert_eq!(fs::metadata(&path).unwrap().permissions().mode() & 0o777, 0o600);
+        assert_eq!(
+            fs::metadata(&path).unwrap().permissions().mode() & 0o777,
+            0o600
+        );
         assert_eq!(read_key(&path).unwrap().to_hex(), key.to_hex());
-        assert!(write_key(&path, &key).is_err(), "an existing key is never overwritten");
+        assert!(
+            write_key(&path, &key).is_err(),
+            "an existing key is never overwritten"
+        );
         fs::set_permissions(&path, fs::Permissions::from_mode(0o644)).unwrap();
         assert!(matches!(read_key(&path), Err(KeyFileError::Exposed { .. })));
         fs::remove_dir_all(&dir).unwrap();

@@ -3,12 +3,12 @@
 use std::collections::VecDeque;
 
 use glam::{DVec2, DVec3};
+use proto::RejectCounters;
 use proto::gcs_to_uav::{Command, GcsCommand, Target};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_gcs::{PayloadCounters, UavStatus};
 use proto::uav_to_plant::VelocityCommand;
 use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
-use proto::RejectCounters;
 
 use crate::config::{GcsSilencePolicy, PayloadConfig};
 use crate::guidance;
@@ -152,7 +152,8 @@ impl Payload {
         if report.conflict.is_some() {
             self.counters.duplicate_id_events += 1;
             self.duplicate_id_seen = true;
-            self.events.push_back(Event::DuplicateId { t_s: now_s, sender });
+            self.events
+                .push_back(Event::DuplicateId { t_s: now_s, sender });
         }
         self.tick(now_s);
     }
@@ -218,7 +219,9 @@ impl Payload {
     }
 
     fn avoid_params(&self) -> &avoid::Params {
-        self.mission.as_ref().map_or(&self.default_avoid, |m| &m.avoid)
+        self.mission
+            .as_ref()
+            .map_or(&self.default_avoid, |m| &m.avoid)
     }
 
     fn position(&self) -> DVec3 {
@@ -341,7 +344,8 @@ impl Payload {
                 };
                 if mission.route.update(position.truncate(), radius) {
                     let done = mission.route.cycles_done();
-                    self.events.push_back(Event::PatrolCycle { t_s: now_s, done });
+                    self.events
+                        .push_back(Event::PatrolCycle { t_s: now_s, done });
                 }
             }
             UavMode::Recover => {
@@ -502,7 +506,7 @@ impl Payload {
     }
 
     fn heartbeat(&mut self, now_s: f64) {
-        let Some(state) = self.state.clone() else {
+        let Some(state) = self.state else {
             return; // nothing to say about ourselves before the first state sample
         };
         let (target_id, cost) = match &self.mission {

@@ -62,7 +62,10 @@ mod tests {
     fn close_to_the_waypoint_it_slows_down() {
         let v = towards(DVec2::ZERO, DVec2::new(0.0, 2.0), 5.0, Gains::default());
         assert!((v - DVec2::new(0.0, 1.0)).length() < 1e-12);
-        assert_eq!(towards(DVec2::ONE, DVec2::ONE, 5.0, Gains::default()), DVec2::ZERO);
+        assert_eq!(
+            towards(DVec2::ONE, DVec2::ONE, 5.0, Gains::default()),
+            DVec2::ZERO
+        );
     }
 
     #[test]

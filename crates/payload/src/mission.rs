@@ -73,9 +73,7 @@ impl Mission {
             || !positive(params.heartbeat_max_age_s)
             || !positive(params.gcs_silence_s)
         {
-            return Err(MissionError::Invalid(
-                "rates and timeouts must be positive",
-            ));
+            return Err(MissionError::Invalid("rates and timeouts must be positive"));
         }
         let finite = |p: &[f64; 2]| p.iter().all(|v| v.is_finite());
         if !params.route.iter().all(finite) || !finite(&params.launch_point) {

@@ -25,7 +25,11 @@ impl RouteFollower {
             points.push(fallback);
         }
         // A one-point patrol has nowhere to go back and forth: it is a goto.
-        let mode = if points.len() < 2 { RouteMode::Goto } else { mode };
+        let mode = if points.len() < 2 {
+            RouteMode::Goto
+        } else {
+            mode
+        };
         Self {
             route: points,
             mode,
@@ -88,7 +92,11 @@ impl RouteFollower {
                 } else if !self.forward && self.index == 0 {
                     self.forward = true;
                 }
-                self.index = if self.forward { self.index + 1 } else { self.index - 1 };
+                self.index = if self.forward {
+                    self.index + 1
+                } else {
+                    self.index - 1
+                };
                 self.left_start = true;
                 cycle
             }

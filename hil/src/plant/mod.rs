@@ -106,14 +106,20 @@ pub fn run(args: PlantArgs) -> Result<()> {
         };
         endpoints.insert(u.id, endpoint);
     }
-    let mut air = AirEmulator::new(world::Air::new(air_config(&scenario, seed), &ids)?, key.clone());
+    let mut air = AirEmulator::new(
+        world::Air::new(air_config(&scenario, seed), &ids)?,
+        key.clone(),
+    );
     let air_socket = net::unicast(args.air).with_context(|| format!("air socket {}", args.air))?;
     let air_inbox = spawn_receiver(air_socket.try_clone()?)?;
     let tap_socket = net::unicast(SocketAddr::from(([127, 0, 0, 1], 0)))?;
     let mut tap = Tap {
         socket: tap_socket,
         to: args.recorder,
-        signers: ids.iter().map(|&id| (id, Signer::new(id, key.clone()))).collect(),
+        signers: ids
+            .iter()
+            .map(|&id| (id, Signer::new(id, key.clone())))
+            .collect(),
         air_signer: Signer::new(AIR_ID, key.clone()),
         sent: 0,
     };
@@ -144,15 +150,26 @@ pub fn run(args: PlantArgs) -> Result<()> {
         drain_commands(&mut endpoints, &mut plant, &mut tap, &mut counters);
         // States out.
         for (&id, endpoint) in endpoints.iter_mut() {
-            let Some(s) = plant.reported_state(id) else { continue };
+            let Some(s) = plant.reported_state(id) else {
+                continue;
+            };
             let seq = seqs.entry(id).or_insert(0);
             *seq += 1;
-            let sample = link::StateSample { t_s: t, position: s.position, velocity: s.velocity, seq: *seq };
+            let sample = link::StateSample {
+                t_s: t,
+                position: s.position,
+                velocity: s.velocity,
+                seq: *seq,
+            };
             match endpoint.publish_state(&sample) {
                 Ok(()) => counters.states_published += 1,
                 Err(e) => tracing::warn!(id, error = %e, "state link"),
             }
-            let wire = proto::plant_to_uav::StateSample { t_s: t, position: s.position, velocity: s.velocity };
+            let wire = proto::plant_to_uav::StateSample {
+                t_s: t,
+                position: s.position,
+                velocity: s.velocity,
+            };
             tap.send(&Message::State(wire), Some(id));
         }
         plant.step();
@@ -182,7 +199,10 @@ fn drain_commands(
                 Ok(Some(c)) => {
                     counters.commands_received += 1;
                     if plant.set_command(id, c.velocity).is_ok() {
-                        let cmd = proto::uav_to_plant::VelocityCommand { t_s: c.t_s, velocity: c.velocity };
+                        let cmd = proto::uav_to_plant::VelocityCommand {
+                            t_s: c.t_s,
+                            velocity: c.velocity,
+                        };
                         tap.send(&Message::Command(cmd), Some(id));
                     }
                 }

@@ -40,7 +40,13 @@ pub struct Proc {
 
 impl Proc {
     /// Starts `program args…` with stdout and stderr into `logs/<name>.log`.
-    pub fn spawn(role: Role, name: String, program: &Path, args: &[String], logs: &Path) -> Result<Self> {
+    pub fn spawn(
+        role: Role,
+        name: String,
+        program: &Path,
+        args: &[String],
+        logs: &Path,
+    ) -> Result<Self> {
         let log = logs.join(format!("{name}.log"));
         let out = File::create(&log).with_context(|| format!("creating {}", log.display()))?;
         let err = out.try_clone()?;
@@ -64,7 +70,14 @@ impl Proc {
         let child = command
             .spawn()
             .with_context(|| format!("starting {} ({})", name, program.display()))?;
-        Ok(Self { role, name, child, log, exit: None, stopping: false })
+        Ok(Self {
+            role,
+            name,
+            child,
+            log,
+            exit: None,
+            stopping: false,
+        })
     }
 
     /// The OS process id.
@@ -111,7 +124,9 @@ impl Proc {
 
     /// The last `lines` lines of its log.
     pub fn log_tail(&self, lines: usize) -> String {
-        let Ok(mut f) = File::open(&self.log) else { return String::new() };
+        let Ok(mut f) = File::open(&self.log) else {
+            return String::new();
+        };
         let len = f.metadata().map_or(0, |m| m.len());
         let _ = f.seek(SeekFrom::Start(len.saturating_sub(8192)));
         let mut text = String::new();

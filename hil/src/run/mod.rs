@@ -46,7 +46,10 @@ pub struct RunArgs {
 
 /// Runs the swarm; returns the verdict (also written to OUT/summary.json).
 pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
-    let name = args.scenario.clone().unwrap_or_else(|| scenario::DEFAULT_SCENARIO.to_string());
+    let name = args
+        .scenario
+        .clone()
+        .unwrap_or_else(|| scenario::DEFAULT_SCENARIO.to_string());
     let scenario = crate::load_scenario(&name)?;
     if !(args.speed.is_finite() && args.speed > 0.0) {
         bail!("--speed {}: must be a positive number", args.speed);
@@ -75,28 +78,55 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     let scenario_arg = scenario_argument(&name, &scenario, out)?;
     let common_key = ["--key".to_string(), key_arg.clone()];
     let group_args = [
-        "--downlink".into(), layout.downlink.to_string(),
-        "--uplink".into(), layout.uplink.to_string(),
-        "--interface".into(), layout.interface.to_string(),
+        "--downlink".into(),
+        layout.downlink.to_string(),
+        "--uplink".into(),
+        layout.uplink.to_string(),
+        "--interface".into(),
+        layout.interface.to_string(),
     ];
-    let counters_arg = |n: &str| ["--counters-out".to_string(), counters.join(format!("{n}.json")).display().to_string()];
+    let counters_arg = |n: &str| {
+        [
+            "--counters-out".to_string(),
+            counters.join(format!("{n}.json")).display().to_string(),
+        ]
+    };
 
     let mut procs: Vec<Proc> = Vec::new();
     let started = Instant::now();
     // The recorder first, so it hears everything; then the plant, the payloads, the GCS.
-    let mut rec_args = vec!["record".into(), scenario_arg.clone(), "--listen".into(), layout.recorder.to_string(), "--out".into(), mcap.display().to_string()];
+    let mut rec_args = vec![
+        "record".into(),
+        scenario_arg.clone(),
+        "--listen".into(),
+        layout.recorder.to_string(),
+        "--out".into(),
+        mcap.display().to_string(),
+    ];
     rec_args.extend(group_args.iter().cloned());
     rec_args.extend(common_key.iter().cloned());
     rec_args.extend(counters_arg("recorder"));
-    procs.push(Proc::spawn(Role::Recorder, "recorder".into(), &bins.hil, &rec_args, &logs)?);
+    procs.push(Proc::spawn(
+        Role::Recorder,
+        "recorder".into(),
+        &bins.hil,
+        &rec_args,
+        &logs,
+    )?);
 
     let mut plant_args = vec![
-        "plant".into(), scenario_arg.clone(),
-        "--namespace".into(), namespace.to_string(),
-        "--air".into(), layout.air.to_string(),
-        "--bridge".into(), layout.bridge.to_string(),
-        "--recorder".into(), layout.recorder.to_string(),
-        "--speed".into(), speed.clone(),
+        "plant".into(),
+        scenario_arg.clone(),
+        "--namespace".into(),
+        namespace.to_string(),
+        "--air".into(),
+        layout.air.to_string(),
+        "--bridge".into(),
+        layout.bridge.to_string(),
+        "--recorder".into(),
+        layout.recorder.to_string(),
+        "--speed".into(),
+        speed.clone(),
     ];
     for id in &args.bridge_uavs {
         plant_args.extend(["--bridge-uav".into(), id.to_string()]);
@@ -106,7 +136,13 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     }
     plant_args.extend(common_key.iter().cloned());
     plant_args.extend(counters_arg("plant"));
-    procs.push(Proc::spawn(Role::Plant, "plant".into(), &bins.hil, &plant_args, &logs)?);
+    procs.push(Proc::spawn(
+        Role::Plant,
+        "plant".into(),
+        &bins.hil,
+        &plant_args,
+        &logs,
+    )?);
 
     for u in &scenario.uavs {
         if args.external_uavs.contains(&u.id) {
@@ -118,29 +154,48 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
             "shm".into()
         };
         let mut a = vec![
-            "--id".into(), u.id.to_string(),
-            "--plant".into(), plant,
-            "--namespace".into(), namespace.to_string(),
-            "--radio".into(), format!("air://{}", layout.air),
-            "--recorder".into(), layout.recorder.to_string(),
-            "--speed".into(), speed.clone(),
+            "--id".into(),
+            u.id.to_string(),
+            "--plant".into(),
+            plant,
+            "--namespace".into(),
+            namespace.to_string(),
+            "--radio".into(),
+            format!("air://{}", layout.air),
+            "--recorder".into(),
+            layout.recorder.to_string(),
+            "--speed".into(),
+            speed.clone(),
         ];
         a.extend(group_args.iter().cloned());
         a.extend(common_key.iter().cloned());
         a.extend(counters_arg(&format!("payload-{}", u.id)));
-        procs.push(Proc::spawn(Role::Payload(u.id), format!("payload-{}", u.id), &bins.payload, &a, &logs)?);
+        procs.push(Proc::spawn(
+            Role::Payload(u.id),
+            format!("payload-{}", u.id),
+            &bins.payload,
+            &a,
+            &logs,
+        )?);
     }
     let mut gcs_args = vec![scenario_arg.clone(), "--speed".into(), speed.clone()];
     gcs_args.extend(group_args.iter().cloned());
     gcs_args.extend(common_key.iter().cloned());
     gcs_args.extend(counters_arg("gcs"));
-    procs.push(Proc::spawn(Role::Gcs, "gcs".into(), &bins.gcs, &gcs_args, &logs)?);
+    procs.push(Proc::spawn(
+        Role::Gcs,
+        "gcs".into(),
+        &bins.gcs,
+        &gcs_args,
+        &logs,
+    )?);
 
     write_processes(out, &procs, &namespace, &layout)?;
     let mut notes = Vec::new();
     let mut progress = progress::Progress::new(&layout, scenario.duration_s);
     // Wall-time budget: the scenario's duration at this speed, plus start-up slack.
-    let budget = Duration::from_secs_f64(scenario.duration_s / args.speed) + Duration::from_secs(30);
+    let budget =
+        Duration::from_secs_f64(scenario.duration_s / args.speed) + Duration::from_secs(30);
     let mut gcs_ok = false;
     loop {
         std::thread::sleep(Duration::from_millis(200));
@@ -155,12 +210,23 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
                     gcs_ok = status.success();
                 }
                 Role::Payload(id) => {
-                    let msg = format!("payload of UAV {id} (pid {}) died: {status}; its log ends:\n{}", p.pid(), p.log_tail(8));
+                    let msg = format!(
+                        "payload of UAV {id} (pid {}) died: {status}; its log ends:\n{}",
+                        p.pid(),
+                        p.log_tail(8)
+                    );
                     progress.println(&msg);
-                    notes.push(format!("UAV {id}: payload process died ({status}) — a lost UAV"));
+                    notes.push(format!(
+                        "UAV {id}: payload process died ({status}) — a lost UAV"
+                    ));
                 }
                 Role::Plant | Role::Recorder => {
-                    let msg = format!("{} (pid {}) died: {status}; its log ends:\n{}", p.name, p.pid(), p.log_tail(12));
+                    let msg = format!(
+                        "{} (pid {}) died: {status}; its log ends:\n{}",
+                        p.name,
+                        p.pid(),
+                        p.log_tail(12)
+                    );
                     progress.println(&msg);
                     notes.push(format!("{} died ({status}): run stopped", p.name));
                     fatal = true;
@@ -175,17 +241,29 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
             break;
         }
         if started.elapsed() > budget {
-            notes.push(format!("wall-time budget of {}s exceeded", budget.as_secs()));
+            notes.push(format!(
+                "wall-time budget of {}s exceeded",
+                budget.as_secs()
+            ));
             break;
         }
     }
     progress.finish();
     shut_down(&mut procs);
-    let recorder_ok = procs.iter().any(|p| p.role == Role::Recorder && p.exit.is_some_and(|s| s.success()));
+    let recorder_ok = procs
+        .iter()
+        .any(|p| p.role == Role::Recorder && p.exit.is_some_and(|s| s.success()));
     if !recorder_ok {
-        notes.push("the recorder did not finish cleanly: the MCAP is read up to its last chunk".into());
+        notes.push(
+            "the recorder did not finish cleanly: the MCAP is read up to its last chunk".into(),
+        );
     }
-    let mut summary = verdict_from_recording(&scenario, &mcap, &counters, args.seed.unwrap_or(scenario.seed))?;
+    let mut summary = verdict_from_recording(
+        &scenario,
+        &mcap,
+        &counters,
+        args.seed.unwrap_or(scenario.seed),
+    )?;
     if !gcs_ok {
         summary.all_completed = false;
     }
@@ -197,7 +275,12 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
 
 /// OUT/processes.json: every child's role and pid, the namespace and the ports, for a person
 /// (or a test) who wants to look at or kill one process of the run.
-fn write_processes(out: &Path, procs: &[Proc], namespace: &link::Namespace, layout: &net::RunLayout) -> Result<()> {
+fn write_processes(
+    out: &Path,
+    procs: &[Proc],
+    namespace: &link::Namespace,
+    layout: &net::RunLayout,
+) -> Result<()> {
     let list: Vec<serde_json::Value> = procs
         .iter()
         .map(|p| {
@@ -218,7 +301,8 @@ fn write_processes(out: &Path, procs: &[Proc], namespace: &link::Namespace, layo
         "processes": list,
     });
     let path = out.join("processes.json");
-    fs::write(&path, serde_json::to_vec_pretty(&doc)?).with_context(|| format!("writing {}", path.display()))
+    fs::write(&path, serde_json::to_vec_pretty(&doc)?)
+        .with_context(|| format!("writing {}", path.display()))
 }
 
 /// Stops everything: payloads and GCS first, then the plant, the recorder last (so it records
@@ -245,7 +329,10 @@ fn scenario_argument(name: &str, _scenario: &scenario::Scenario, _out: &Path) ->
     if scenario::builtin(name).is_some() {
         return Ok(name.to_string());
     }
-    Ok(fs::canonicalize(name).with_context(|| format!("scenario file {name}"))?.display().to_string())
+    Ok(fs::canonicalize(name)
+        .with_context(|| format!("scenario file {name}"))?
+        .display()
+        .to_string())
 }
 
 /// A new key in OUT/swarm.key (replacing the last run's).
@@ -260,7 +347,9 @@ fn fresh_key(out: &Path) -> Result<PathBuf> {
 fn free_base_port() -> Result<u16> {
     let mut seed = std::process::id() as u64 ^ net::wall_us();
     for _ in 0..64 {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         let base = 20_000 + ((seed >> 33) % 8_000) as u16 * 5;
         let free = (0..5).all(|i| std::net::UdpSocket::bind(("127.0.0.1", base + i)).is_ok());
         if free {
@@ -280,15 +369,25 @@ struct Binaries {
 impl Binaries {
     fn next_to_this_exe() -> Result<Self> {
         let hil = std::env::current_exe().context("locating the hil binary")?;
-        let dir = hil.parent().context("hil binary has no folder")?.to_path_buf();
+        let dir = hil
+            .parent()
+            .context("hil binary has no folder")?
+            .to_path_buf();
         let found = |name: &str| -> Result<PathBuf> {
             let p = dir.join(name);
             if p.exists() {
                 Ok(p)
             } else {
-                bail!("{} not found next to hil: build it with `cargo build --release -p payload -p gcs -p hil`", p.display())
+                bail!(
+                    "{} not found next to hil: build it with `cargo build --release -p payload -p gcs -p hil`",
+                    p.display()
+                )
             }
         };
-        Ok(Self { payload: found("payload")?, gcs: found("gcs")?, hil })
+        Ok(Self {
+            payload: found("payload")?,
+            gcs: found("gcs")?,
+            hil,
+        })
     }
 }

@@ -36,18 +36,25 @@ impl Progress {
             bar.enable_steady_tick(Duration::from_millis(200));
             bar
         });
-        Self { socket, bar, uavs: BTreeMap::new(), t_s: 0.0, min_separation: None, buf: vec![0; net::MAX_DATAGRAM] }
+        Self {
+            socket,
+            bar,
+            uavs: BTreeMap::new(),
+            t_s: 0.0,
+            min_separation: None,
+            buf: vec![0; net::MAX_DATAGRAM],
+        }
     }
 
     /// Reads what arrived and redraws.
     pub fn update(&mut self) {
         let Some(socket) = &self.socket else { return };
         while let Ok((n, _)) = socket.recv_from(&mut self.buf) {
-            if let Ok((_, Message::Heartbeat(hb))) = proto::decode(&self.buf[..n]) {
-                if let Some(own) = hb.entries.first() {
-                    self.t_s = self.t_s.max(own.gps_time_s);
-                    self.uavs.insert(own.id, *own);
-                }
+            if let Ok((_, Message::Heartbeat(hb))) = proto::decode(&self.buf[..n])
+                && let Some(own) = hb.entries.first()
+            {
+                self.t_s = self.t_s.max(own.gps_time_s);
+                self.uavs.insert(own.id, *own);
             }
         }
         let airborne: Vec<&Entry> = self.uavs.values().filter(|e| e.position[2] > 1.0).collect();
@@ -65,7 +72,9 @@ impl Progress {
                 *modes.entry(mode_name(e.mode).into()).or_default() += 1;
             }
             let modes: Vec<String> = modes.iter().map(|(m, n)| format!("{n} {m}")).collect();
-            let sep = self.min_separation.map_or("-".into(), |d| format!("{d:.1} m"));
+            let sep = self
+                .min_separation
+                .map_or("-".into(), |d| format!("{d:.1} m"));
             bar.set_position(self.t_s as u64);
             bar.set_message(format!("{}  min separation {sep}", modes.join(", ")));
         }

@@ -11,7 +11,12 @@ use crate::analysis::analyze;
 use crate::summary::{Summary, TopicCount, UavResult};
 
 /// Builds the summary of a run of `scenario` from its MCAP and the counters its processes wrote.
-pub fn verdict_from_recording(scenario: &scenario::Scenario, mcap: &Path, counters: &Path, seed: u64) -> Result<Summary> {
+pub fn verdict_from_recording(
+    scenario: &scenario::Scenario,
+    mcap: &Path,
+    counters: &Path,
+    seed: u64,
+) -> Result<Summary> {
     let read = record::read_file(mcap).with_context(|| format!("reading {}", mcap.display()))?;
     let mut notes = Vec::new();
     if read.truncated {
@@ -24,14 +29,20 @@ pub fn verdict_from_recording(scenario: &scenario::Scenario, mcap: &Path, counte
         .iter()
         .map(|u| {
             let status = a.last_status.get(&u.id);
-            let position = a.last_position.get(&u.id).copied().unwrap_or([u.start[0], u.start[1], 0.0]);
+            let position = a
+                .last_position
+                .get(&u.id)
+                .copied()
+                .unwrap_or([u.start[0], u.start[1], 0.0]);
             let from_launch = (position[0] - u.start[0]).hypot(position[1] - u.start[1]);
             let mode = status.map(|s| s.mode);
             let on_ground = position[2] <= 0.2;
             UavResult {
                 id: u.id,
                 final_mode: mode.map_or("never heard".into(), |m| format!("{m:?}")),
-                landed: mode == Some(UavMode::Landed) && on_ground && from_launch <= crate::LANDING_TOLERANCE_M,
+                landed: mode == Some(UavMode::Landed)
+                    && on_ground
+                    && from_launch <= crate::LANDING_TOLERANCE_M,
                 cycles_done: status.map_or(0, |s| s.patrol_cycles_done),
                 path_length_m: a.path_length_m.get(&u.id).copied().unwrap_or(0.0),
                 distance_from_launch_m: from_launch,
@@ -39,12 +50,18 @@ pub fn verdict_from_recording(scenario: &scenario::Scenario, mcap: &Path, counte
             }
         })
         .collect();
-    let all_completed = if recovers { uavs.iter().all(|u| u.landed) } else { uavs.iter().all(|u| u.cycles_done >= 1) };
+    let all_completed = if recovers {
+        uavs.iter().all(|u| u.landed)
+    } else {
+        uavs.iter().all(|u| u.cycles_done >= 1)
+    };
     let mut messages: BTreeMap<String, TopicCount> = BTreeMap::new();
     crate::sim::add_recorded_counts(&mut messages, &record::topic_counts(&read.messages));
     add_sender_counts(&mut messages, counters, &mut notes);
     for (reason, n) in &a.rejected {
-        notes.push(format!("{n} datagram(s) rejected by the recorder: {reason}"));
+        notes.push(format!(
+            "{n} datagram(s) rejected by the recorder: {reason}"
+        ));
     }
     Ok(Summary {
         scenario: scenario.name.clone(),
@@ -70,8 +87,14 @@ fn read_json(path: &Path) -> Option<serde_json::Value> {
 }
 
 /// What the senders say they sent, from the counters files of the processes.
-fn add_sender_counts(messages: &mut BTreeMap<String, TopicCount>, dir: &Path, notes: &mut Vec<String>) {
-    let Ok(entries) = fs::read_dir(dir) else { return };
+fn add_sender_counts(
+    messages: &mut BTreeMap<String, TopicCount>,
+    dir: &Path,
+    notes: &mut Vec<String>,
+) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().to_string();
         let Some(v) = read_json(&entry.path()) else {
@@ -94,7 +117,9 @@ fn add_sender_counts(messages: &mut BTreeMap<String, TopicCount>, dir: &Path, no
             add("status", "sent", &c["heartbeats_sent"]);
             add("velocity_command", "sent", &c["commands_sent"]);
             add("decision", "sent", &v["decisions_sent"]);
-            let rejected: u64 = c["rejected"].as_object().map_or(0, |o| o.values().filter_map(|x| x.as_u64()).sum());
+            let rejected: u64 = c["rejected"]
+                .as_object()
+                .map_or(0, |o| o.values().filter_map(|x| x.as_u64()).sum());
             add("heartbeat", "rejected", &serde_json::json!(rejected));
         } else if name == "plant.json" {
             add("state", "sent", &v["states_published"]);

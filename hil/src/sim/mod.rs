@@ -24,7 +24,9 @@ use crate::separation::SeparationTracker;
 use crate::sink::{Recorded, Sink};
 use crate::summary::{Summary, TopicCount, UavResult};
 use node::{Node, Routed};
-pub use output::{add_recorded_counts, key_from_seed, kind_of_topic, simulate_to_dir, write_summary};
+pub use output::{
+    add_recorded_counts, key_from_seed, kind_of_topic, simulate_to_dir, write_summary,
+};
 
 /// Sender id of the GCS on the wire.
 pub use gcs::GCS_ID;
@@ -99,11 +101,14 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                     Ok(_) => {}
                     Err(reject) => {
                         counts.entry("status".into()).or_default().rejected += 1;
-                        sink.record(t, Recorded::Rejected {
-                            receiver: None,
-                            reason: reject.to_string(),
-                            bytes: &bytes,
-                        });
+                        sink.record(
+                            t,
+                            Recorded::Rejected {
+                                receiver: None,
+                                reason: reject.to_string(),
+                                bytes: &bytes,
+                            },
+                        );
                     }
                 },
             }
@@ -112,13 +117,21 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
         // 2. The plant publishes, the payloads react.
         let mut positions = Vec::with_capacity(nodes.len());
         for (&id, node) in nodes.iter_mut() {
-            let Some(state) = plant.reported_state(id) else { continue };
+            let Some(state) = plant.reported_state(id) else {
+                continue;
+            };
             let sample = proto::plant_to_uav::StateSample {
                 t_s: t,
                 position: state.position,
                 velocity: state.velocity,
             };
-            sink.record(t, Recorded::State { id, sample: &sample });
+            sink.record(
+                t,
+                Recorded::State {
+                    id,
+                    sample: &sample,
+                },
+            );
             counts.entry("state".into()).or_default().sent += 1;
             let routed = node.step(t, now_us, sample, sink, &mut counts);
             for r in routed {
@@ -134,7 +147,13 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                             match fate {
                                 world::Fate::Deliver { latency_s } => {
                                     c.delivered += 1;
-                                    queue.push(t + latency_s, InFlight::Radio { to, bytes: bytes.clone() });
+                                    queue.push(
+                                        t + latency_s,
+                                        InFlight::Radio {
+                                            to,
+                                            bytes: bytes.clone(),
+                                        },
+                                    );
                                 }
                                 world::Fate::Drop(_) => c.dropped += 1,
                             }
@@ -150,7 +169,8 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
             if let Some(s) = plant.true_state(id) {
                 positions.push((id, s.position));
                 if s.position[2] > 0.2 {
-                    let c = clearance_probe.clearance(glam::DVec2::new(s.position[0], s.position[1]));
+                    let c =
+                        clearance_probe.clearance(glam::DVec2::new(s.position[0], s.position[1]));
                     if c.is_finite() {
                         min_clearance = Some(min_clearance.map_or(c, |m: f64| m.min(c)));
                     }
@@ -165,7 +185,13 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
             let bytes = gcs_signer
                 .seal(now_us, &Message::Gcs(command.clone()))
                 .context("sealing a GCS command")?;
-            sink.record(t, Recorded::Gcs { command: &command, bytes: &bytes });
+            sink.record(
+                t,
+                Recorded::Gcs {
+                    command: &command,
+                    bytes: &bytes,
+                },
+            );
             let c = counts.entry("gcs_command".into()).or_default();
             c.sent += 1;
             for &to in nodes.keys() {
@@ -174,7 +200,13 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                     continue;
                 }
                 c.delivered += 1;
-                queue.push(t + GCS_LATENCY_S, InFlight::Gcs { to, bytes: bytes.clone() });
+                queue.push(
+                    t + GCS_LATENCY_S,
+                    InFlight::Gcs {
+                        to,
+                        bytes: bytes.clone(),
+                    },
+                );
             }
         }
         while let Some(event) = timeline.poll_event() {
@@ -184,7 +216,17 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
         let done = timeline.phase() == gcs::Phase::Done
             || (!gcs::recovers(scenario) && nodes.values().all(Node::mission_done));
         if done || t >= scenario.duration_s {
-            return Ok(summarize(scenario, seed, t, &nodes, &plant, &timeline, &separation, min_clearance, counts));
+            return Ok(summarize(
+                scenario,
+                seed,
+                t,
+                &nodes,
+                &plant,
+                &timeline,
+                &separation,
+                min_clearance,
+                counts,
+            ));
         }
         plant.step();
     }
@@ -214,7 +256,8 @@ fn summarize(
             UavResult {
                 id: u.id,
                 final_mode: format!("{mode:?}"),
-                landed: mode == proto::uav_to_uav::UavMode::Landed && from_launch <= crate::LANDING_TOLERANCE_M,
+                landed: mode == proto::uav_to_uav::UavMode::Landed
+                    && from_launch <= crate::LANDING_TOLERANCE_M,
                 cycles_done: node.cycles_done(),
                 path_length_m: node.path_length_m,
                 distance_from_launch_m: from_launch,

@@ -77,11 +77,14 @@ impl Node {
                     _ => "heartbeat",
                 };
                 counts.entry(topic.into()).or_default().rejected += 1;
-                sink.record(t, Recorded::Rejected {
-                    receiver: Some(self.payload.id()),
-                    reason: reject.to_string(),
-                    bytes,
-                });
+                sink.record(
+                    t,
+                    Recorded::Rejected {
+                        receiver: Some(self.payload.id()),
+                        reason: reject.to_string(),
+                        bytes,
+                    },
+                );
             }
         }
         self.payload.set_rejections(*self.verifier.counters());
@@ -97,7 +100,8 @@ impl Node {
         counts: &mut BTreeMap<String, TopicCount>,
     ) -> Vec<Routed> {
         if let Some(last) = self.last_position {
-            self.path_length_m += (sample.position[0] - last[0]).hypot(sample.position[1] - last[1]);
+            self.path_length_m +=
+                (sample.position[0] - last[0]).hypot(sample.position[1] - last[1]);
         }
         self.last_position = Some(sample.position);
         let id = self.payload.id();
@@ -107,14 +111,30 @@ impl Node {
         while let Some(tx) = self.payload.poll_transmit() {
             match tx {
                 Transmit::Command(command) => {
-                    sink.record(t, Recorded::Command { id, command: &command });
+                    sink.record(
+                        t,
+                        Recorded::Command {
+                            id,
+                            command: &command,
+                        },
+                    );
                     counts.entry("velocity_command".into()).or_default().sent += 1;
                     out.push(Routed::Command(command.velocity));
                 }
                 Transmit::Heartbeat(heartbeat) => {
-                    match self.signer.seal(now_us, &Message::Heartbeat(heartbeat.clone())) {
+                    match self
+                        .signer
+                        .seal(now_us, &Message::Heartbeat(heartbeat.clone()))
+                    {
                         Ok(bytes) => {
-                            sink.record(t, Recorded::Heartbeat { id, heartbeat: &heartbeat, bytes: &bytes });
+                            sink.record(
+                                t,
+                                Recorded::Heartbeat {
+                                    id,
+                                    heartbeat: &heartbeat,
+                                    bytes: &bytes,
+                                },
+                            );
                             counts.entry("heartbeat".into()).or_default().sent += 1;
                             out.push(Routed::Heartbeat(bytes));
                         }
@@ -122,9 +142,16 @@ impl Node {
                     }
                 }
                 Transmit::Status(status) => {
-                    match self.signer.seal(now_us, &Message::Status(status.clone())) {
+                    match self.signer.seal(now_us, &Message::Status(status)) {
                         Ok(bytes) => {
-                            sink.record(t, Recorded::Status { id, status: &status, bytes: &bytes });
+                            sink.record(
+                                t,
+                                Recorded::Status {
+                                    id,
+                                    status: &status,
+                                    bytes: &bytes,
+                                },
+                            );
                             counts.entry("status".into()).or_default().sent += 1;
                             out.push(Routed::Status(bytes));
                         }
@@ -136,7 +163,13 @@ impl Node {
         while let Some(event) = self.payload.poll_event() {
             match event {
                 Event::Decision { decision, .. } => {
-                    sink.record(t, Recorded::Decision { id, decision: &decision });
+                    sink.record(
+                        t,
+                        Recorded::Decision {
+                            id,
+                            decision: &decision,
+                        },
+                    );
                     counts.entry("decision".into()).or_default().sent += 1;
                 }
                 other => tracing::debug!(id, t_s = t, event = ?other, "payload"),
@@ -155,5 +188,11 @@ pub fn air_report(t_s: f64, from: u32, to: u32, bytes: &[u8], fate: &world::Fate
         },
         world::Fate::Drop(reason) => Outcome::Dropped(crate::models::drop_reason(*reason)),
     };
-    AirReport { t_s, from, to, seq, outcome }
+    AirReport {
+        t_s,
+        from,
+        to,
+        seq,
+        outcome,
+    }
 }

@@ -31,7 +31,9 @@ pub fn simulate_to_dir(scenario: &Scenario, options: &SimOptions, out: &Path) ->
     let mut summary = simulate(scenario, options, &mut sink)?;
     add_recorded_counts(&mut summary.messages, sink.counts());
     if sink.errors() > 0 {
-        summary.notes.push(format!("{} recording writes failed", sink.errors()));
+        summary
+            .notes
+            .push(format!("{} recording writes failed", sink.errors()));
     }
     sink.finish().context("finishing run.mcap")?;
     write_summary(out, &summary)?;
@@ -62,7 +64,10 @@ pub fn kind_of_topic(topic: &str) -> Option<&'static str> {
 }
 
 /// Adds the recorder's per-topic counts to the summary's message kinds.
-pub fn add_recorded_counts(messages: &mut BTreeMap<String, TopicCount>, counts: &BTreeMap<String, u64>) {
+pub fn add_recorded_counts(
+    messages: &mut BTreeMap<String, TopicCount>,
+    counts: &BTreeMap<String, u64>,
+) {
     for (topic, n) in counts {
         if let Some(kind) = kind_of_topic(topic) {
             messages.entry(kind.into()).or_default().recorded += n;

@@ -93,9 +93,11 @@ impl FlyArgs {
         match self.plant.as_str() {
             "shm" => Ok(PlantAddr::Shm),
             other => match other.strip_prefix("udp://") {
-                Some(addr) => Ok(PlantAddr::Udp(
-                    addr.parse().with_context(|| format!("--plant {other}: not HOST:PORT"))?,
-                )),
+                Some(addr) => {
+                    Ok(PlantAddr::Udp(addr.parse().with_context(|| {
+                        format!("--plant {other}: not HOST:PORT")
+                    })?))
+                }
                 None => bail!("--plant {other}: expected `shm` or `udp://HOST:PORT`"),
             },
         }
@@ -105,12 +107,14 @@ impl FlyArgs {
         let r = self.radio.as_str();
         if let Some(addr) = r.strip_prefix("air://") {
             return Ok(RadioAddr::Air(
-                addr.parse().with_context(|| format!("--radio {r}: not HOST:PORT"))?,
+                addr.parse()
+                    .with_context(|| format!("--radio {r}: not HOST:PORT"))?,
             ));
         }
         if let Some(addr) = r.strip_prefix("multicast://") {
-            let group: SocketAddrV4 =
-                addr.parse().with_context(|| format!("--radio {r}: not GROUP:PORT"))?;
+            let group: SocketAddrV4 = addr
+                .parse()
+                .with_context(|| format!("--radio {r}: not GROUP:PORT"))?;
             if !group.ip().is_multicast() {
                 bail!("--radio {r}: {} is not a multicast address", group.ip());
             }
@@ -149,7 +153,9 @@ pub fn run(args: Args) -> Result<()> {
     let span = tracing::info_span!("uav", id);
     let _enter = span.enter();
     if key.is_none() {
-        tracing::warn!("flying WITHOUT a swarm key: datagrams are unsigned and anyone on the network can command this UAV");
+        tracing::warn!(
+            "flying WITHOUT a swarm key: datagrams are unsigned and anyone on the network can command this UAV"
+        );
     }
     crate::driver::fly(id, &fly, key)
 }

@@ -109,8 +109,8 @@ impl Driver {
             let (Inbound::Radio(bytes) | Inbound::Gcs(bytes)) = &inbound;
             match self.verifier.open(net::wall_us(), bytes) {
                 Ok((header, Message::Heartbeat(hb))) => {
-                    let own_echo = header.sender == self.core.id()
-                        && self.sent_seqs.contains(&header.seq);
+                    let own_echo =
+                        header.sender == self.core.id() && self.sent_seqs.contains(&header.seq);
                     if !own_echo {
                         self.core.handle_heartbeat(now_s, header.sender, &hb);
                     }

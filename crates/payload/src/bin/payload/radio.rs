@@ -33,8 +33,8 @@ impl Radio {
         let (tx, rx) = channel();
         let (mesh, mesh_rx, mesh_dest) = match args.radio_addr()? {
             RadioAddr::Air(air) => {
-                let s = net::unicast(SocketAddr::from((args.interface, 0)))
-                    .context("radio socket")?;
+                let s =
+                    net::unicast(SocketAddr::from((args.interface, 0))).context("radio socket")?;
                 let r = s.try_clone()?;
                 (s, r, air)
             }
