@@ -51,6 +51,8 @@ enum Command {
     Plant(crate::plant::PlantArgs),
     /// The recorder process (every datagram and sample into MCAP); started by `hil run`.
     Record(crate::recorder::RecordArgs),
+    /// Diagnose a recording: who came too close, when, how close, and why (exit 1 on violations).
+    Replay(crate::replay::ReplayArgs),
     /// Write a new random swarm key (mode 0600) to FILE.
     Keygen {
         /// Where to write it; an existing file is never overwritten.
@@ -155,6 +157,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             crate::recorder::run(args)?;
             Ok(ExitCode::SUCCESS)
         }
+        Command::Replay(args) => Ok(crate::replay::run(args)),
         Command::Keygen { file } => {
             let key = net::generate_key()?;
             net::write_key(&file, &key)?;

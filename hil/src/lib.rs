@@ -9,6 +9,7 @@ pub mod mcap_sink;
 pub mod models;
 pub mod plant;
 pub mod recorder;
+pub mod replay;
 pub mod report;
 pub mod run;
 pub mod schemas;

@@ -1,25 +1,63 @@
-//! Schema names and JSON Schemas of the recorded topics.
+//! Schema names and JSON Schemas of the recorded topics (generated from the message types, so
+//! Foxglove knows every field for its plots).
 
-use record::JsonSchema;
+use std::sync::LazyLock;
+
+use record::{JsonSchema, schema_for};
 
 /// A topic's schema: its name and its JSON Schema.
-pub type TopicSchema = (&'static str, JsonSchema);
+pub type TopicSchema = (&'static str, LazyLock<JsonSchema>);
 
 /// `/plant/<id>/state`.
-pub const STATE: TopicSchema = ("swarm_hil.StateSample", JsonSchema::ANY_OBJECT);
+pub static STATE: TopicSchema = (
+    "swarm_hil.StateSample",
+    LazyLock::new(schema_for::<proto::plant_to_uav::StateSample>),
+);
 /// `/uav/<id>/cmd`.
-pub const COMMAND: TopicSchema = ("swarm_hil.VelocityCommand", JsonSchema::ANY_OBJECT);
+pub static COMMAND: TopicSchema = (
+    "swarm_hil.VelocityCommand",
+    LazyLock::new(schema_for::<proto::uav_to_plant::VelocityCommand>),
+);
 /// `/uav/<id>/heartbeat`.
-pub const HEARTBEAT: TopicSchema = ("swarm_hil.Heartbeat", JsonSchema::ANY_OBJECT);
+pub static HEARTBEAT: TopicSchema = (
+    "swarm_hil.Heartbeat",
+    LazyLock::new(schema_for::<proto::uav_to_uav::Heartbeat>),
+);
 /// `/uav/<id>/status`.
-pub const STATUS: TopicSchema = ("swarm_hil.UavStatus", JsonSchema::ANY_OBJECT);
+pub static STATUS: TopicSchema = (
+    "swarm_hil.UavStatus",
+    LazyLock::new(schema_for::<proto::uav_to_gcs::UavStatus>),
+);
 /// `/gcs/command`.
-pub const GCS: TopicSchema = ("swarm_hil.GcsCommand", JsonSchema::ANY_OBJECT);
+pub static GCS: TopicSchema = (
+    "swarm_hil.GcsCommand",
+    LazyLock::new(schema_for::<proto::gcs_to_uav::GcsCommand>),
+);
 /// `/air/delivery`.
-pub const AIR: TopicSchema = ("swarm_hil.AirReport", JsonSchema::ANY_OBJECT);
-/// `/uav/<id>/decision`.
-pub const DECISION: TopicSchema = ("swarm_hil.Decision", JsonSchema::ANY_OBJECT);
+pub static AIR: TopicSchema = (
+    "swarm_hil.AirReport",
+    LazyLock::new(schema_for::<proto::air_to_recorder::AirReport>),
+);
+/// `/uav/<id>/decision`: the avoidance trace (its vectors are glam types without a schema).
+pub static DECISION: TopicSchema = (
+    "swarm_hil.Decision",
+    LazyLock::new(|| JsonSchema::ANY_OBJECT),
+);
 /// `/net/rejected`.
-pub const REJECTED: TopicSchema = ("swarm_hil.Rejected", JsonSchema::ANY_OBJECT);
+pub static REJECTED: TopicSchema = (
+    "swarm_hil.Rejected",
+    LazyLock::new(|| {
+        JsonSchema::from_static(
+            r#"{"type":"object","properties":{"receiver":{"type":["integer","null"]},"reason":{"type":"string"},"len":{"type":"integer"}}}"#,
+        )
+    }),
+);
 /// `/run/scenario`.
-pub const SCENARIO: TopicSchema = ("swarm_hil.Scenario", JsonSchema::ANY_OBJECT);
+pub static SCENARIO: TopicSchema = (
+    "swarm_hil.Scenario",
+    LazyLock::new(|| {
+        JsonSchema::from_static(
+            r#"{"type":"object","properties":{"name":{"type":"string"},"toml":{"type":"string"}}}"#,
+        )
+    }),
+);

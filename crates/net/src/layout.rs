@@ -24,15 +24,20 @@ impl RunLayout {
     /// Everything on loopback, on the five ports from `base`. The groups' addresses carry the
     /// base port too, so runs differ in group and port.
     pub fn local(base: u16) -> Self {
-        let lo = Ipv4Addr::LOCALHOST;
+        Self::on(Ipv4Addr::LOCALHOST, base)
+    }
+
+    /// The same on the interface with address `interface` (the bench PC's LAN address, so
+    /// boards on the LAN reach the air, the bridge and the groups).
+    pub fn on(interface: Ipv4Addr, base: u16) -> Self {
         let [hi, low] = base.to_be_bytes();
         Self {
-            air: SocketAddr::from((lo, base)),
-            bridge: SocketAddr::from((lo, base + 1)),
-            recorder: SocketAddr::from((lo, base + 2)),
+            air: SocketAddr::from((interface, base)),
+            bridge: SocketAddr::from((interface, base + 1)),
+            recorder: SocketAddr::from((interface, base + 2)),
             downlink: SocketAddrV4::new(Ipv4Addr::new(239, 255, hi, low), base + 3),
             uplink: SocketAddrV4::new(Ipv4Addr::new(239, 254, hi, low), base + 4),
-            interface: lo,
+            interface,
         }
     }
 }

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// One delivery decision of the air emulator.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct AirReport {
     /// Sim time of the decision, seconds.
     pub t_s: f64,
@@ -19,6 +20,7 @@ pub struct AirReport {
 
 /// The fate of a datagram on one link.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Outcome {
     /// Delivered after this latency (finite, ≥ 0).
     Delivered {
@@ -31,6 +33,7 @@ pub enum Outcome {
 
 /// Why the air did not deliver a datagram.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum DropReason {
     /// The receiver was beyond the radio range.
     OutOfRange,

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// Which UAVs a [`GcsCommand`] is for.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Target {
     /// Every UAV that hears the command.
     All,
@@ -23,6 +24,7 @@ impl Target {
 
 /// A command from the ground control station.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GcsCommand {
     /// Addressed UAVs.
     pub target: Target,
@@ -36,6 +38,7 @@ pub struct GcsCommand {
 // Not boxed: a UAV gets a few commands per mission, and a plain field keeps matching simple.
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Command {
     /// Load this mission (one UAV's parameters).
     Params(MissionParams),
@@ -55,6 +58,7 @@ pub enum Command {
 
 /// How a route is flown.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum RouteMode {
     /// Fly to the last point and hold there.
     #[default]
@@ -65,6 +69,7 @@ pub enum RouteMode {
 
 /// A static obstacle in the horizontal plane (ENU metres).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Obstacle {
     /// A disc (`radius_m` ≥ 0).
     Circle {
@@ -82,6 +87,7 @@ pub enum Obstacle {
 
 /// Parameters of the collision-avoidance method.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct AvoidanceParams {
     /// r_A + r_B: the distance two UAVs must keep, metres.
     pub safe_distance_m: f64,
@@ -108,6 +114,7 @@ pub struct AvoidanceParams {
 /// Decoding checks only that the numbers are finite and the obstacles well formed; the payload
 /// checks the ranges (positive rates, altitudes, …) when it loads the mission.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct MissionParams {
     /// Mission id (non-zero; 0 in a status means "no mission").
     pub mission_id: u32,

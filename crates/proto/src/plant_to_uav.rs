@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// The plant's state of one UAV.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct StateSample {
     /// Sim time of the sample, seconds.
     pub t_s: f64,

@@ -7,6 +7,7 @@ use crate::verify::RejectCounters;
 
 /// A payload's status report.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct UavStatus {
     /// Current flight mode.
     pub mode: UavMode,
@@ -24,6 +25,7 @@ pub struct UavStatus {
 
 /// Counters of a payload since it started.
 #[derive(Default, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PayloadCounters {
     /// Heartbeats sent.
     pub heartbeats_sent: u64,

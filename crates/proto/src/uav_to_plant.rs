@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// The velocity a payload commands.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct VelocityCommand {
     /// Sim time of the state the command was computed from, seconds.
     pub t_s: f64,
@@ -13,4 +14,5 @@ pub struct VelocityCommand {
 
 /// A remote board announcing its address to the plant bridge (the sender id says which UAV).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BridgeHello {}

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// Flight mode of a UAV as carried in its heartbeat ("UAV mode" of Table 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[repr(u8)]
 pub enum UavMode {
     /// On the ground, motors idle, waiting for launch.
@@ -43,6 +44,7 @@ pub mod status {
 ///
 /// Positions are ENU metres (x east, y north, z up), velocities m/s, `gps_time_s` is sim time.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Entry {
     /// UAV id (arbitrary; the paper's HIL uses 102 … 25600).
     pub id: u32,
@@ -77,6 +79,7 @@ pub struct Entry {
 /// `entries[0]` is the sender's own entry (its id must equal the envelope sender) and no id
 /// appears twice; decode and encode both check this.
 #[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Heartbeat {
     /// Sender's own entry first, then the entries it knows.
     pub entries: Vec<Entry>,

@@ -86,6 +86,7 @@ impl From<DecodeError> for Reject {
 
 /// Rejected datagrams, by reason.
 #[derive(Default, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RejectCounters {
     /// [`Reject::BadMagic`].
     pub bad_magic: u64,

@@ -112,7 +112,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
     );
     let air_socket = net::unicast(args.air).with_context(|| format!("air socket {}", args.air))?;
     let air_inbox = spawn_receiver(air_socket.try_clone()?)?;
-    let tap_socket = net::unicast(SocketAddr::from(([127, 0, 0, 1], 0)))?;
+    let tap_socket = net::unicast(SocketAddr::from(([0, 0, 0, 0], 0)))?;
     let mut tap = Tap {
         socket: tap_socket,
         to: args.recorder,

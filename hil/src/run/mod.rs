@@ -33,6 +33,10 @@ pub struct RunArgs {
     /// First of the five UDP ports of the run (default: a free range picked at random).
     #[arg(long)]
     pub base_port: Option<u16>,
+    /// Address of the interface the run listens on (default loopback; the bench PC's LAN
+    /// address when boards take part).
+    #[arg(long, default_value = "127.0.0.1")]
+    pub interface: std::net::Ipv4Addr,
     /// Fly these UAVs on the UDP plant bridge instead of shared memory (as a board would).
     #[arg(long = "bridge-uav")]
     pub bridge_uavs: Vec<u32>,
@@ -67,10 +71,13 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     };
     let mcap = out.join("run.mcap");
     let _ = fs::remove_file(&mcap);
-    let layout = net::RunLayout::local(match args.base_port {
-        Some(p) => p,
-        None => free_base_port()?,
-    });
+    let layout = net::RunLayout::on(
+        args.interface,
+        match args.base_port {
+            Some(p) => p,
+            None => free_base_port(args.interface)?,
+        },
+    );
     let namespace = link::Namespace::unique();
     let bins = Binaries::next_to_this_exe()?;
     let speed = args.speed.to_string();
@@ -128,7 +135,8 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
         "--speed".into(),
         speed.clone(),
     ];
-    for id in &args.bridge_uavs {
+    // Boards elsewhere reach the plant through its bridge, like local bridge UAVs.
+    for id in args.bridge_uavs.iter().chain(&args.external_uavs) {
         plant_args.extend(["--bridge-uav".into(), id.to_string()]);
     }
     if let Some(seed) = args.seed {
@@ -207,7 +215,11 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
             match p.role {
                 Role::Gcs => {
                     gcs_done = true;
-                    gcs_ok = status.success();
+                    // Without a recovery in the scenario nobody lands, so the GCS's "not
+                    // every UAV landed" (exit 1) is expected: the verdict then rests on the
+                    // mission cycles in the recording. Any other failure still fails the run.
+                    gcs_ok =
+                        status.success() || (!gcs::recovers(&scenario) && status.code() == Some(1));
                 }
                 Role::Payload(id) => {
                     let msg = format!(
@@ -344,19 +356,19 @@ fn fresh_key(out: &Path) -> Result<PathBuf> {
 }
 
 /// A base port whose five ports are free now, picked at random so parallel runs differ.
-fn free_base_port() -> Result<u16> {
+fn free_base_port(interface: std::net::Ipv4Addr) -> Result<u16> {
     let mut seed = std::process::id() as u64 ^ net::wall_us();
     for _ in 0..64 {
         seed = seed
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         let base = 20_000 + ((seed >> 33) % 8_000) as u16 * 5;
-        let free = (0..5).all(|i| std::net::UdpSocket::bind(("127.0.0.1", base + i)).is_ok());
+        let free = (0..5).all(|i| std::net::UdpSocket::bind((interface, base + i)).is_ok());
         if free {
             return Ok(base);
         }
     }
-    bail!("no free range of five UDP ports found on 127.0.0.1")
+    bail!("no free range of five UDP ports found on {interface}")
 }
 
 /// The `payload`, `gcs` and `hil` binaries, which cargo puts side by side.
@@ -367,12 +379,18 @@ struct Binaries {
 }
 
 impl Binaries {
+    /// The binaries next to this `hil`. Under `cargo run` (which builds only the `hil` package)
+    /// missing ones are built first with the same profile.
     fn next_to_this_exe() -> Result<Self> {
         let hil = std::env::current_exe().context("locating the hil binary")?;
         let dir = hil
             .parent()
             .context("hil binary has no folder")?
             .to_path_buf();
+        let missing = |name: &str| !dir.join(name).exists();
+        if missing("payload") || missing("gcs") {
+            build_siblings(&dir)?;
+        }
         let found = |name: &str| -> Result<PathBuf> {
             let p = dir.join(name);
             if p.exists() {
@@ -390,4 +408,23 @@ impl Binaries {
             hil,
         })
     }
+}
+
+/// Builds `payload` and `gcs` with cargo when `hil` runs under cargo (`CARGO` is set).
+fn build_siblings(dir: &Path) -> Result<()> {
+    let Some(cargo) = std::env::var_os("CARGO") else {
+        return Ok(());
+    };
+    let release = dir.file_name().is_some_and(|n| n == "release");
+    eprintln!("hil: building the payload and gcs binaries first");
+    let mut command = std::process::Command::new(cargo);
+    command.args(["build", "-p", "payload", "-p", "gcs"]);
+    if release {
+        command.arg("--release");
+    }
+    let status = command.status().context("running cargo build")?;
+    if !status.success() {
+        bail!("cargo build -p payload -p gcs failed ({status})");
+    }
+    Ok(())
 }

@@ -41,8 +41,11 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(signal, Arc::clone(&stop)).context("signal handler")?;
     }
+    // Check every address before opening anything.
+    let plant_addr = args.plant_addr()?;
+    args.radio_addr()?;
     let (radio, inbox) = Radio::open(args)?;
-    let link = crate::plant_link::open(&args.plant_addr()?, &args.namespace, id, key.clone())?;
+    let link = crate::plant_link::open(&plant_addr, &args.namespace, id, key.clone())?;
     let core = Payload::new(PayloadConfig::new(id))?;
     let mut driver = Driver {
         core,

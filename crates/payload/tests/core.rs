@@ -1,0 +1,328 @@
+//! The payload core through its public API, driven by a tiny kinematic plant in the test.
+
+use payload::{Event, Payload, PayloadConfig, Transmit};
+use proto::gcs_to_uav::{AvoidanceParams, Command, GcsCommand, MissionParams, RouteMode, Target};
+use proto::plant_to_uav::StateSample;
+use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
+
+const ID: u32 = 113;
+const T: f64 = 0.1;
+
+fn mission(route: Vec<[f64; 2]>, mode: RouteMode) -> MissionParams {
+    MissionParams {
+        mission_id: 7,
+        uav_id: ID,
+        launch_point: [0.0, 0.0],
+        route,
+        route_mode: mode,
+        patrol_cycles: 1,
+        priority: 2,
+        avoidance: AvoidanceParams {
+            safe_distance_m: 15.0,
+            margin_m: 3.0,
+            max_speed_mps: 5.0,
+            max_accel_mps2: 2.0,
+            max_range_m: 75.0,
+            max_height_diff_m: 10.0,
+            obstacle_tau_s: 20.0,
+            obstacle_range_m: 100.0,
+            variant: 0,
+        },
+        cruise_altitude_m: 20.0,
+        climb_rate_mps: 2.0,
+        heartbeat_hz: 1.0,
+        sample_hz: 10.0,
+        command_hz: 4.0,
+        heartbeat_max_age_s: 3.0,
+        gcs_silence_s: 30.0,
+        obstacles: vec![],
+    }
+}
+
+fn gcs(seq: u32, command: Command) -> GcsCommand {
+    GcsCommand {
+        target: Target::All,
+        command_seq: seq,
+        command,
+    }
+}
+
+/// The payload and a point-mass plant that holds the last velocity command.
+struct Bench {
+    uav: Payload,
+    t: f64,
+    position: [f64; 3],
+    velocity: [f64; 3],
+    events: Vec<Event>,
+    transmits: Vec<Transmit>,
+}
+
+impl Bench {
+    fn new() -> Self {
+        Self {
+            uav: Payload::new(PayloadConfig::new(ID)).unwrap(),
+            t: 0.0,
+            position: [0.0; 3],
+            velocity: [0.0; 3],
+            events: vec![],
+            transmits: vec![],
+        }
+    }
+
+    fn step(&mut self) {
+        let sample = StateSample {
+            t_s: self.t,
+            position: self.position,
+            velocity: self.velocity,
+        };
+        self.uav.handle_state(self.t, sample);
+        while let Some(tx) = self.uav.poll_transmit() {
+            if let Transmit::Command(c) = &tx {
+                self.velocity = c.velocity;
+            }
+            self.transmits.push(tx);
+        }
+        while let Some(e) = self.uav.poll_event() {
+            self.events.push(e);
+        }
+        for i in 0..3 {
+            self.position[i] += T * self.velocity[i];
+        }
+        self.position[2] = self.position[2].max(0.0);
+        self.t += T;
+    }
+
+    /// Steps until `done` or `limit_s` of sim time; panics with the mode if it never happens.
+    fn run_until(&mut self, limit_s: f64, done: impl Fn(&Self) -> bool) {
+        let end = self.t + limit_s;
+        while !done(self) {
+            assert!(
+                self.t < end,
+                "not reached by t = {:.1} s; mode {:?} at {:?}",
+                self.t,
+                self.uav.mode(),
+                self.position
+            );
+            self.step();
+        }
+    }
+
+    fn gcs(&mut self, seq: u32, command: Command) {
+        self.uav.handle_gcs(self.t, &gcs(seq, command));
+    }
+}
+
+#[test]
+fn a_patrol_mission_launches_patrols_recovers_and_lands_at_launch() {
+    let mut b = Bench::new();
+    b.step();
+    b.gcs(
+        1,
+        Command::Params(mission(vec![[30.0, 0.0], [80.0, 0.0]], RouteMode::Patrol)),
+    );
+    assert!(b.uav.mission().is_some());
+    assert_eq!(b.uav.status().mission_id, 7);
+    b.gcs(2, Command::Launch);
+    assert_eq!(b.uav.mode(), UavMode::Launch);
+    b.run_until(30.0, |b| b.uav.status().at_altitude);
+    assert!((b.position[0]).abs() < 0.5, "the climb is vertical");
+    b.gcs(3, Command::StartMission);
+    b.run_until(120.0, |b| b.uav.status().patrol_cycles_done >= 1);
+    b.gcs(4, Command::Recover);
+    b.run_until(120.0, |b| b.uav.mode() == UavMode::Landed);
+    let from_launch = b.position[0].hypot(b.position[1]);
+    assert!(
+        from_launch < 5.0,
+        "landed {from_launch:.1} m from the launch point"
+    );
+    assert!(b.position[2] < 0.3);
+    let modes: Vec<UavMode> = b
+        .events
+        .iter()
+        .filter_map(|e| match e {
+            Event::ModeChanged { to, .. } => Some(*to),
+            _ => None,
+        })
+        .collect();
+    use UavMode::*;
+    assert_eq!(modes, vec![Launch, Mission, Recover, Land, Landed]);
+}
+
+#[test]
+fn rates_follow_the_mission_command_4_hz_and_heartbeat_1_hz() {
+    let mut b = Bench::new();
+    b.run_until(10.05, |b| b.t >= 10.0);
+    let commands = b
+        .transmits
+        .iter()
+        .filter(|t| matches!(t, Transmit::Command(_)))
+        .count();
+    let heartbeats = b
+        .transmits
+        .iter()
+        .filter(|t| matches!(t, Transmit::Heartbeat(_)))
+        .count();
+    // 10 s of samples at 10 Hz: 4 Hz commands on the sample instants, 1 Hz heartbeats.
+    assert!((38..=41).contains(&commands), "{commands} commands in 10 s");
+    assert!(
+        (9..=11).contains(&heartbeats),
+        "{heartbeats} heartbeats in 10 s"
+    );
+}
+
+#[test]
+fn a_repeated_command_is_applied_once() {
+    let mut b = Bench::new();
+    b.step();
+    b.gcs(
+        1,
+        Command::Params(mission(vec![[30.0, 0.0]], RouteMode::Goto)),
+    );
+    b.gcs(2, Command::Launch);
+    b.run_until(30.0, |b| b.uav.status().at_altitude);
+    b.gcs(3, Command::Hold);
+    assert_eq!(b.uav.mode(), UavMode::Hold);
+    b.gcs(4, Command::Resume);
+    assert_eq!(b.uav.mode(), UavMode::Launch);
+    // The GCS repeats its last command until it sees the effect: a repeat changes nothing.
+    b.gcs(4, Command::Resume);
+    assert_eq!(b.uav.mode(), UavMode::Launch);
+    assert_eq!(
+        b.uav.counters().commands_received,
+        5,
+        "every copy is counted"
+    );
+}
+
+#[test]
+fn commands_for_other_uavs_are_ignored() {
+    let mut b = Bench::new();
+    b.step();
+    b.uav.handle_gcs(
+        0.1,
+        &GcsCommand {
+            target: Target::Ids(vec![112]),
+            command_seq: 1,
+            command: Command::Launch,
+        },
+    );
+    assert_eq!(b.uav.mode(), UavMode::Ground);
+    assert_eq!(b.uav.counters().commands_received, 0);
+}
+
+#[test]
+fn an_invalid_mission_is_refused_and_the_old_one_kept() {
+    let mut b = Bench::new();
+    b.step();
+    b.gcs(
+        1,
+        Command::Params(mission(vec![[30.0, 0.0]], RouteMode::Goto)),
+    );
+    let mut bad = mission(vec![[30.0, 0.0]], RouteMode::Goto);
+    bad.mission_id = 8;
+    bad.command_hz = 0.0;
+    b.gcs(2, Command::Params(bad));
+    assert_eq!(b.uav.status().mission_id, 7);
+    b.step();
+    assert!(
+        b.events
+            .iter()
+            .any(|e| matches!(e, Event::MissionRejected { mission_id: 8, .. }))
+    );
+}
+
+#[test]
+fn a_stale_plant_commands_zero_velocity_and_recovers() {
+    let mut b = Bench::new();
+    b.step();
+    b.gcs(
+        1,
+        Command::Params(mission(vec![[300.0, 0.0]], RouteMode::Goto)),
+    );
+    b.gcs(2, Command::Launch);
+    b.run_until(30.0, |b| b.uav.status().at_altitude);
+    b.gcs(3, Command::StartMission);
+    b.run_until(5.0, |b| b.t > b.t.floor() + 0.85);
+    // No state sample for 2 s: the driver calls handle_timeout.
+    let t = b.t + 2.0;
+    b.uav.handle_timeout(t);
+    assert_eq!(b.uav.mode(), UavMode::Failsafe);
+    let mut last = None;
+    while let Some(tx) = b.uav.poll_transmit() {
+        if let Transmit::Command(c) = tx {
+            last = Some(c.velocity);
+        }
+    }
+    assert_eq!(last, Some([0.0; 3]), "failsafe commands zero velocity");
+    assert_ne!(b.uav.status().mode, UavMode::Mission);
+    b.t = t;
+    b.step();
+    assert_eq!(
+        b.uav.mode(),
+        UavMode::Mission,
+        "back to the mission once the plant is heard"
+    );
+}
+
+#[test]
+fn another_board_with_the_same_id_is_reported_and_the_uav_keeps_flying() {
+    let mut b = Bench::new();
+    b.run_until(3.0, |b| b.t > 2.0);
+    let foreign = Entry {
+        id: ID,
+        valency: 0,
+        total_known: 1,
+        position: [500.0, 500.0, 60.0],
+        velocity: [0.0; 3],
+        gps_time_s: b.t,
+        mode: UavMode::Mission,
+        replacement_id: 0,
+        target_id: 0,
+        want_target_id: 0,
+        cost: 0.0,
+        status: 0,
+        priority: 2,
+    };
+    b.uav.handle_heartbeat(
+        b.t,
+        ID,
+        &Heartbeat {
+            entries: vec![foreign],
+        },
+    );
+    b.run_until(3.0, |b| b.t > 4.5);
+    assert!(
+        b.events
+            .iter()
+            .any(|e| matches!(e, Event::DuplicateId { .. }))
+    );
+    assert_eq!(b.uav.counters().duplicate_id_events, 1);
+    let own = b.transmits.iter().rev().find_map(|t| match t {
+        Transmit::Heartbeat(hb) => Some(hb.entries[0]),
+        _ => None,
+    });
+    let own = own.unwrap();
+    assert_ne!(
+        own.status & status::DUPLICATE_ID,
+        0,
+        "the heartbeat says so"
+    );
+    assert!(
+        own.position[0].abs() < 1.0,
+        "it keeps its own position, not the foreign one"
+    );
+}
+
+#[test]
+fn decisions_are_made_only_in_the_air() {
+    let mut b = Bench::new();
+    b.run_until(3.0, |b| b.t > 2.0);
+    assert!(!b.events.iter().any(|e| matches!(e, Event::Decision { .. })));
+    b.gcs(
+        1,
+        Command::Params(mission(vec![[30.0, 0.0]], RouteMode::Goto)),
+    );
+    b.gcs(2, Command::Launch);
+    b.run_until(5.0, |b| b.t > 5.0);
+    assert!(b.events.iter().any(|e| matches!(e, Event::Decision { .. })));
+}

@@ -1,0 +1,174 @@
+//! `hil replay RUN.mcap`: who came too close, when, how close, and why — from the recording
+//! alone (the scenario is in it, on `/run/scenario`).
+//!
+//! ```text
+//! $ hil sim paper-case3 --out out/c3 && hil replay out/c3/run.mcap --pair 0-1
+//! run: paper-case3 — 148.9 s recorded, safe distance 15.0 m
+//! min separation: 18.0 m between 0 and 1 at 79.4 s
+//! violations: 0
+//! (only pair 0-1)
+//! no violation; closest approaches (1):
+//!
+//! closest approach 0-1: 18.0 m at 79.4 s
+//!   - dropped link: 2 of 10 heartbeats from 1 to 0 dropped in 69.4–79.4 s (8 delivered), ...
+//! ```
+//!
+//! The causes are looked up in the recording alone: [`timeline`] indexes it, [`evidence`] holds
+//! one check per cause, [`diagnose`] runs them for each encounter, [`print`] writes the text.
+//!
+//! Exit status: 0 no violation, 1 violations, 2 the recording could not be read.
+
+pub mod diagnose;
+pub mod evidence;
+pub mod print;
+pub mod timeline;
+
+#[cfg(test)]
+mod tests;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, anyhow, bail};
+
+pub use diagnose::{Diagnosis, Encounter, EncounterKind, Options, diagnose};
+
+use crate::mcap_sink::SCENARIO_TOPIC;
+
+/// `hil replay`'s arguments.
+#[derive(Debug, clap::Args)]
+pub struct ReplayArgs {
+    /// The recording (`run.mcap` of `hil run` or `hil sim`).
+    pub recording: PathBuf,
+    /// Also write the plots and diagnosis.json into this folder.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Only this pair, e.g. `0-1`.
+    #[arg(long, value_parser = parse_pair)]
+    pub pair: Option<(u32, u32)>,
+    /// Print the diagnosis as JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// How far back before a violation dropped heartbeats and decisions are looked at (s).
+    #[arg(long, default_value_t = 10.0)]
+    pub window_s: f64,
+}
+
+/// `A-B` as an ordered pair (smaller id first).
+fn parse_pair(s: &str) -> Result<(u32, u32), String> {
+    let (a, b) = s
+        .split_once('-')
+        .ok_or_else(|| format!("{s:?}: expected two UAV ids as A-B, e.g. 0-1"))?;
+    let id = |x: &str| {
+        x.trim()
+            .parse::<u32>()
+            .map_err(|e| format!("{x:?} in {s:?}: {e}"))
+    };
+    let (a, b) = (id(a)?, id(b)?);
+    if a == b {
+        return Err(format!("{s:?}: a pair needs two different UAVs"));
+    }
+    Ok((a.min(b), a.max(b)))
+}
+
+/// Runs `hil replay`: 0 no violation, 1 violations, 2 error (reported on stderr).
+pub fn run(args: ReplayArgs) -> ExitCode {
+    match try_run(&args) {
+        Ok(d) if d.violations == 0 => ExitCode::SUCCESS,
+        Ok(_) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("hil replay: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn try_run(args: &ReplayArgs) -> Result<Diagnosis> {
+    if !(args.window_s.is_finite() && args.window_s > 0.0) {
+        bail!(
+            "--window-s must be a positive number of seconds, not {}",
+            args.window_s
+        );
+    }
+    let (diagnosis, scenario) = diagnose_file(
+        &args.recording,
+        &Options {
+            pair: args.pair,
+            window_s: args.window_s,
+            ..Options::default()
+        },
+    )?;
+    if let Some(out) = &args.out {
+        std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+        crate::report::write_plots(out, &scenario, &args.recording);
+        let path = out.join("diagnosis.json");
+        let json = serde_json::to_string_pretty(&diagnosis).context("encoding the diagnosis")?;
+        std::fs::write(&path, json + "\n")
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&diagnosis).context("encoding the diagnosis")?
+        );
+    } else {
+        print!("{}", print::render(&diagnosis));
+        if let Some(out) = &args.out {
+            println!("\nwrote {}", out.display());
+        }
+    }
+    Ok(diagnosis)
+}
+
+/// Reads the recording at `path` and diagnoses it; also returns the scenario it carries.
+pub fn diagnose_file(path: &Path, options: &Options) -> Result<(Diagnosis, scenario::Scenario)> {
+    let read = record::read_file(path)
+        .map_err(|e| anyhow!("{}: not a readable recording: {e}", path.display()))?;
+    let scenario = scenario_of(&read.messages)
+        .with_context(|| format!("{}: no usable scenario in the recording", path.display()))?;
+    let mut messages = read.messages;
+    // A live recorder interleaves processes; the analysis wants log-time order.
+    messages.sort_by_key(|m| m.log_time_ns);
+    let truncation = read
+        .truncated
+        .then(|| read.stop_reason.unwrap_or_else(|| "cut short".into()));
+    Ok((
+        diagnose(&messages, &scenario, truncation, options),
+        scenario,
+    ))
+}
+
+/// The scenario recorded on `/run/scenario`.
+pub fn scenario_of(messages: &[record::RecordedMessage]) -> Result<scenario::Scenario> {
+    let m = messages
+        .iter()
+        .find(|m| m.topic == SCENARIO_TOPIC)
+        .ok_or_else(|| {
+            anyhow!(
+                "no {SCENARIO_TOPIC} message (the recording is empty or was not written by hil)"
+            )
+        })?;
+    // Owned strings: a borrowed `ScenarioRecord` cannot hold a name with JSON escapes.
+    #[derive(serde::Deserialize)]
+    struct Owned {
+        name: String,
+        toml: String,
+    }
+    let rec: Owned = serde_json::from_slice(&m.data).context("decoding the scenario record")?;
+    scenario::parse(&rec.name, &rec.toml)
+        .map_err(|e| anyhow!("the recorded scenario does not parse: {e}"))
+}
+
+#[cfg(test)]
+mod args_tests {
+    use super::*;
+
+    #[test]
+    fn pairs_parse_in_either_order_and_bad_ones_are_refused() {
+        assert_eq!(parse_pair("3-1"), Ok((1, 3)));
+        assert_eq!(parse_pair("102-25600"), Ok((102, 25600)));
+        assert!(parse_pair("1").is_err());
+        assert!(parse_pair("1-x").is_err());
+        assert!(parse_pair("2-2").is_err());
+    }
+}
