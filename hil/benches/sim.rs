@@ -1,3 +1,4 @@
+#![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 //! `hil sim` speed: the real-time factor (sim seconds per wall second) of the eight-UAV crossing
 //! patrol, and of a 1,000-UAV swarm, with every datagram sealed and verified and no recording.
 

@@ -3,15 +3,47 @@
 
 mod common;
 
+use std::fs::File;
 use std::os::unix::fs::PermissionsExt;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
+/// Runs `program args…` to its end; the watchdog fails the test if it takes more than 30 s
+/// (a payload that accepted bad arguments would fly forever).
 fn run(program: &Path, args: &[&str]) -> Output {
-    Command::new(program)
+    let dir = common::out_dir("cli-run");
+    let (out_path, err_path) = (dir.join("stdout"), dir.join("stderr"));
+    let mut child = Command::new(program)
         .args(args)
-        .output()
-        .unwrap_or_else(|e| panic!("starting {}: {e}", program.display()))
+        .stdin(Stdio::null())
+        .stdout(File::create(&out_path).expect("stdout file"))
+        .stderr(File::create(&err_path).expect("stderr file"))
+        .spawn()
+        .unwrap_or_else(|e| panic!("starting {}: {e}", program.display()));
+    let started = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("waiting for the child") {
+            break s;
+        }
+        if started.elapsed() > Duration::from_secs(30) {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!(
+                "watchdog: `{} {}` still running after 30 s",
+                program.display(),
+                args.join(" ")
+            );
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let o = Output {
+        status,
+        stdout: std::fs::read(&out_path).unwrap_or_default(),
+        stderr: std::fs::read(&err_path).unwrap_or_default(),
+    };
+    let _ = std::fs::remove_dir_all(&dir);
+    o
 }
 
 fn text(o: &Output) -> String {
