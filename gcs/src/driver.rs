@@ -68,7 +68,9 @@ pub fn run(
     let (tx, inbox) = channel();
     let uplink = net::multicast_receiver(args.uplink, args.interface)
         .with_context(|| format!("joining the uplink group {}", args.uplink))?;
-    spawn_receiver(uplink, tx.clone())?;
+    net::spawn_receiver("uplink", uplink, tx.clone(), |bytes, _| {
+        Inbound::Datagram(bytes)
+    })?;
     let interactive = std::io::stdin().is_terminal();
     if interactive {
         spawn_stdin(tx)?;
@@ -77,7 +79,7 @@ pub fn run(
     let mut gcs = Gcs {
         timeline: Timeline::new(timeline_config(&scenario), missions(&scenario, 1), 0.0),
         view: SwarmView::default(),
-        clock: net::SimClock::new(args.speed),
+        clock: net::SimClock::new(args.speed, 1.0),
         signer: Signer::new(GCS_ID, key.clone()),
         verifier: Verifier::new(key, Default::default()),
         downlink,
@@ -197,20 +199,6 @@ impl Gcs {
         }
         Ok(())
     }
-}
-
-fn spawn_receiver(socket: UdpSocket, tx: Sender<Inbound>) -> Result<()> {
-    thread::Builder::new()
-        .name("uplink".into())
-        .spawn(move || {
-            let mut buf = vec![0u8; net::MAX_DATAGRAM];
-            while let Ok((n, _)) = socket.recv_from(&mut buf) {
-                if tx.send(Inbound::Datagram(buf[..n].to_vec())).is_err() {
-                    return;
-                }
-            }
-        })?;
-    Ok(())
 }
 
 fn spawn_stdin(tx: Sender<Inbound>) -> Result<()> {

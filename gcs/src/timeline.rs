@@ -233,11 +233,26 @@ impl Timeline {
                     });
                     (ok && ids_ok).then_some(Phase::Launch)
                 }
+                // A UAV in failsafe (no plant state) has not taken any command yet: wait.
                 Phase::Launch => self
-                    .everyone(|s| !matches!(s.mode, UavMode::Ground | UavMode::Landed))
+                    .everyone(|s| {
+                        matches!(
+                            s.mode,
+                            UavMode::Launch
+                                | UavMode::Mission
+                                | UavMode::Hold
+                                | UavMode::Recover
+                                | UavMode::Land
+                        )
+                    })
                     .then_some(Phase::StartMission),
                 Phase::StartMission => self
-                    .everyone(|s| s.mode != UavMode::Launch && s.mode != UavMode::Ground)
+                    .everyone(|s| {
+                        matches!(
+                            s.mode,
+                            UavMode::Mission | UavMode::Recover | UavMode::Land | UavMode::Landed
+                        )
+                    })
                     .then_some(Phase::Recover),
                 Phase::Recover => self
                     .everyone(|s| {

@@ -4,11 +4,10 @@
 //! second, so a recording cut short by a crash reads up to its last second.
 
 use std::collections::BTreeMap;
-use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
+use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
-use std::sync::mpsc::{Sender, channel};
-use std::thread;
+use std::sync::mpsc::channel;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -54,20 +53,23 @@ pub fn run(args: RecordArgs) -> Result<()> {
     let key = crate::key_from_args(args.key.as_deref(), args.no_key)?;
     let stop = crate::stop_flag()?;
     let (tx, inbox) = channel();
-    spawn_receiver(
+    net::spawn_receiver(
         "tap",
         net::unicast(args.listen).with_context(|| format!("recorder socket {}", args.listen))?,
         tx.clone(),
+        |bytes, _| bytes,
     )?;
-    spawn_receiver(
+    net::spawn_receiver(
         "downlink",
         net::multicast_receiver(args.downlink, args.interface)?,
         tx.clone(),
+        |bytes, _| bytes,
     )?;
-    spawn_receiver(
+    net::spawn_receiver(
         "uplink",
         net::multicast_receiver(args.uplink, args.interface)?,
         tx,
+        |bytes, _| bytes,
     )?;
     let recorder = record::create_file(&args.out, record::RecorderConfig::default())
         .with_context(|| format!("creating {}", args.out.display()))?;
@@ -178,16 +180,4 @@ impl Decoder {
             Message::BridgeHello(_) => {}
         }
     }
-}
-
-fn spawn_receiver(name: &'static str, socket: UdpSocket, tx: Sender<Vec<u8>>) -> Result<()> {
-    thread::Builder::new().name(name.into()).spawn(move || {
-        let mut buf = vec![0u8; net::MAX_DATAGRAM];
-        while let Ok((n, _)) = socket.recv_from(&mut buf) {
-            if tx.send(buf[..n].to_vec()).is_err() {
-                return;
-            }
-        }
-    })?;
-    Ok(())
 }

@@ -36,10 +36,13 @@ pub(crate) enum Shape {
         left: DVec2,
     },
     /// Static convex piece `piece` seen from outside, cone from the centroid ray (Figure 12).
+    /// Bit `i` of `outside` is set when the own position violates edge `i` (`n·own > d`);
+    /// pieces with more than 64 edges test their further edges in full.
     Piece {
         piece: u32,
         right: DVec2,
         left: DVec2,
+        outside: u64,
     },
 }
 
@@ -108,19 +111,37 @@ impl Shape {
                 v.dot(center) <= tau * v.length_squared()
                     || (v * tau - center).length_squared() <= radius * radius
             }
-            Shape::Piece { piece, right, left } => {
+            Shape::Piece {
+                piece,
+                right,
+                left,
+                outside,
+            } => {
                 if !in_cone(v, right, left) {
                     return false;
                 }
                 if ctx.tau == f64::INFINITY {
                     return true;
                 }
-                let p = &ctx.obstacles.pieces[piece as usize];
+                let Some(p) = ctx.obstacles.pieces.get(piece as usize) else {
+                    return false;
+                };
                 // Inside the cone the ray meets the convex piece; it does so before τ when the
                 // point at τ satisfies every edge that the own position violates.
                 let end = ctx.own + v * ctx.tau;
+                let mut bits = outside;
+                while bits != 0 {
+                    let i = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    if let Some(&(n, d)) = p.edges.get(i)
+                        && n.dot(end) > d
+                    {
+                        return false;
+                    }
+                }
                 p.edges
                     .iter()
+                    .skip(64)
                     .all(|&(n, d)| n.dot(ctx.own) <= d || n.dot(end) <= d)
             }
         }
@@ -177,26 +198,6 @@ pub(crate) fn tangents(axis: DVec2, dist: f64, r: f64) -> (DVec2, DVec2) {
     let right = DVec2::new(axis.x * c + axis.y * s, -axis.x * s + axis.y * c);
     let left = DVec2::new(axis.x * c - axis.y * s, axis.x * s + axis.y * c);
     (right, left)
-}
-
-/// Figure 12: from the own position, the ray to the piece's centroid splits the vertices into
-/// two half-spaces; the vertex with the largest angle on each side gives the cone's edges.
-/// Angles are compared with cross products (no trigonometry): a vertex replaces the current
-/// edge when it lies beyond it. Valid because the own position is outside the convex piece,
-/// so every vertex lies within less than 180° of the ray.
-pub(crate) fn piece_tangents(piece: &Piece, own: DVec2) -> (DVec2, DVec2) {
-    let ray = piece.centroid - own;
-    let (mut right, mut left) = (ray, ray);
-    for &v in &piece.expanded {
-        let rel = v - own;
-        if right.perp_dot(rel) < 0.0 {
-            right = rel;
-        }
-        if left.perp_dot(rel) > 0.0 {
-            left = rel;
-        }
-    }
-    (right.normalize_or_zero(), left.normalize_or_zero())
 }
 
 /// Time at which a point starting at the origin with velocity `w` first comes within `r` of

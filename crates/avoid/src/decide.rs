@@ -200,11 +200,34 @@ fn search(
         return Some(first);
     }
     phase1(vd, reach, active.iter().map(|a| &a.shape), cands);
+    // Usually one of the cheapest few is admissible: select them one by one (cost order, the
+    // earlier on ties) instead of sorting them all; sort only when all of them are tried.
+    if (1..=64).contains(&cands.len()) {
+        let mut untried = u64::MAX >> (64 - cands.len());
+        while untried != 0 {
+            let mut best = untried.trailing_zeros() as usize;
+            let mut rest = untried & (untried - 1);
+            while rest != 0 {
+                let i = rest.trailing_zeros() as usize;
+                rest &= rest - 1;
+                if cands[i].cost < cands[best].cost {
+                    best = i;
+                }
+            }
+            untried &= !(1u64 << best);
+            *tried += 1;
+            if admissible(cands[best].v) {
+                return Some(cands[best].v);
+            }
+        }
+    }
     cands.sort_unstable_by(|a, b| a.cost.total_cmp(&b.cost));
-    for c in cands.iter() {
-        *tried += 1;
-        if admissible(c.v) {
-            return Some(c.v);
+    if cands.len() > 64 {
+        for c in cands.iter() {
+            *tried += 1;
+            if admissible(c.v) {
+                return Some(c.v);
+            }
         }
     }
     let start = cands.len();
@@ -287,7 +310,7 @@ fn trace(active: &[Active], vd: DVec2, chosen: DVec2, ctx: &Ctx<'_>, decision: &
         decision.constraints.push(Constraint {
             source: a.source,
             kind: a.kind,
-            distance_m: a.distance,
+            distance_m: a.distance(ctx),
             time_to_collision_desired_s: finite(phys_time(a, vd, ctx)),
             time_to_collision_chosen_s: finite(phys_time(a, chosen, ctx)),
             side,

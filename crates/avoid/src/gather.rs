@@ -4,7 +4,7 @@ use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
 use crate::colregs::{Side, classify};
-use crate::cone::{Ctx, Lock, Shape, disc_time, piece_tangents, piece_time, tangents};
+use crate::cone::{Ctx, Lock, Shape, disc_time, piece_time, tangents};
 use crate::decision::{ConstraintKind, Decision, Source};
 use crate::obstacles::Obstacles;
 use crate::params::{Resolved, Variant};
@@ -44,7 +44,8 @@ pub(crate) struct Active {
     pub shape: Shape,
     pub source: Source,
     pub kind: ConstraintKind,
-    pub distance: f64,
+    /// `None`: computed on demand by [`Active::distance`] (polygon pieces outside).
+    distance: Option<f64>,
     phys: Phys,
 }
 
@@ -174,7 +175,7 @@ pub(crate) fn gather_neighbours(
             shape,
             source,
             kind,
-            distance: dist,
+            distance: Some(dist),
             phys,
         });
     }
@@ -242,61 +243,89 @@ pub(crate) fn gather_obstacles(
             shape,
             source,
             kind,
-            distance: dist - c.radius,
+            distance: Some(dist - c.radius),
             phys,
         });
     }
     for (k, piece) in obstacles.pieces.iter().enumerate() {
-        if (piece.centroid - p).length() - piece.bound_radius > rp.obstacle_range {
+        let ray = piece.centroid - p;
+        if ray.length() - piece.bound_radius > rp.obstacle_range {
             continue;
         }
         decision.obstacles_in_range += 1;
-        let clearance = polygon::signed_distance(&piece.original, p);
         let source = Source::Obstacle {
             index: piece.obstacle as u32,
             piece: Some(k as u32),
         };
-        // The edge the own position is least inside of is the quickest way out.
-        let (n_out, depth) = piece.edges.iter().map(|&(n, d)| (n, n.dot(p) - d)).fold(
-            (DVec2::X, f64::NEG_INFINITY),
-            |a, b| if b.1 > a.1 { b } else { a },
-        );
-        let phys = Phys::Piece(k as u32);
-        let (shape, kind) = if depth <= 0.0 {
-            if clearance < safe_w {
-                decision.intruders += 1;
-                let s = Shape::KeepApart {
-                    apex: DVec2::ZERO,
-                    axis: -n_out,
-                    speed: rp.separation,
-                };
-                (s, ConstraintKind::MoveApart)
-            } else {
-                let s = Shape::KeepApart {
-                    apex: DVec2::ZERO,
-                    axis: -n_out,
-                    speed: 0.0,
-                };
-                (s, ConstraintKind::NoCloser)
+        // One pass over the vertices and edges: the edge the own position is least inside of
+        // (the quickest way out when inside), the edges the own position violates (all that
+        // `Shape::forbids` needs to test) and the cone of Figure 12 (Figure 12: the ray to the centroid splits the vertices into two half-spaces, and the
+        // vertex with the largest angle on each side gives an edge; angles are compared with
+        // cross products, valid because the own position is outside the convex piece).
+        let (mut n_out, mut depth) = (DVec2::X, f64::NEG_INFINITY);
+        let mut outside = 0u64;
+        let (mut right, mut left) = (ray, ray);
+        for (i, (&v, &(n, d))) in piece.expanded.iter().zip(&piece.edges).enumerate() {
+            let off = n.dot(p) - d;
+            if off > depth {
+                (n_out, depth) = (n, off);
             }
+            if off > 0.0 && i < 64 {
+                outside |= 1 << i;
+            }
+            let rel = v - p;
+            if right.perp_dot(rel) < 0.0 {
+                right = rel;
+            }
+            if left.perp_dot(rel) > 0.0 {
+                left = rel;
+            }
+        }
+        let phys = Phys::Piece(k as u32);
+        let (shape, kind, distance) = if depth <= 0.0 {
+            let clearance = polygon::signed_distance(&piece.original, p);
+            let (speed, kind) = if clearance < safe_w {
+                decision.intruders += 1;
+                (rp.separation, ConstraintKind::MoveApart)
+            } else {
+                (0.0, ConstraintKind::NoCloser)
+            };
+            let s = Shape::KeepApart {
+                apex: DVec2::ZERO,
+                axis: -n_out,
+                speed,
+            };
+            (s, kind, Some(clearance))
         } else {
-            let (right, left) = piece_tangents(piece, p);
-            (
-                Shape::Piece {
-                    piece: k as u32,
-                    right,
-                    left,
-                },
-                ConstraintKind::Polygon,
-            )
+            let s = Shape::Piece {
+                piece: k as u32,
+                right: right.normalize_or_zero(),
+                left: left.normalize_or_zero(),
+                outside,
+            };
+            // The clearance is only needed if the piece ends up in the trace.
+            (s, ConstraintKind::Polygon, None)
         };
         active.push(Active {
             shape,
             source,
             kind,
-            distance: clearance,
+            distance,
             phys,
         });
+    }
+}
+
+impl Active {
+    /// Horizontal distance of [`crate::Constraint::distance_m`].
+    pub(crate) fn distance(&self, ctx: &Ctx<'_>) -> f64 {
+        match (self.distance, self.phys) {
+            (Some(d), _) => d,
+            (None, Phys::Piece(k)) => {
+                polygon::signed_distance(&ctx.obstacles.pieces[k as usize].original, ctx.own)
+            }
+            (None, _) => f64::INFINITY,
+        }
     }
 }
 

@@ -1,8 +1,7 @@
 //! Polygon geometry of section 3.3.3: area and centroid (equations 6–8), validation, convex
 //! decomposition (Figure 10) and expansion by the safe width (Figure 11).
 
-use geo::algorithm::buffer::{BufferStyle, LineJoin};
-use geo::{Buffer, ConvexHull, LineString, MultiPoint, Point, Polygon, TriangulateEarcut};
+use geo::{ConvexHull, LineString, MultiPoint, Point, Polygon, TriangulateEarcut};
 use glam::DVec2;
 
 /// Signed area of a closed polygon, equation 8 (positive when the vertices run
@@ -214,33 +213,55 @@ fn merge_convex(a: &[usize], b: &[usize], pts: &[DVec2]) -> Option<Vec<usize>> {
     None
 }
 
-/// Step angle of the round joins of the expansion; the buffer distance is divided by
-/// `cos(step / 2)` so that the chords of the rounded corners stay outside the exact
-/// Minkowski sum (the expanded piece is a superset of "within `width` of the piece").
-const JOIN_STEP_RAD: f64 = 0.4;
+/// Largest angle between two consecutive tangent directions of a rounded corner. A corner
+/// turning by `θ` gets `ceil(θ / step)` vertices at `width / cos(θ / (2 k))` from the original
+/// vertex, i.e. at most `1 / cos(step / 2) - 1` (3.5 %) beyond the exact expansion, and only at
+/// those vertices: the offset edges are exact. A right-angled corner has 3 vertices.
+const JOIN_STEP_RAD: f64 = std::f64::consts::FRAC_PI_6;
 
-/// Expands a convex piece by `width` (Figure 11) with geo's `Buffer` and returns the convex
-/// hull of the result, counter-clockwise. Expanding the pieces one by one gives exactly the
-/// expansion of the whole polygon, because a Minkowski sum distributes over a union.
+/// Expands a convex piece by `width` (Figure 11) and returns it counter-clockwise. The result
+/// is the intersection of the half-planes `u·x <= h(u) + width` (`h` the piece's support
+/// function) for every edge normal `u` and for directions at most [`JOIN_STEP_RAD`] apart
+/// around each corner: a finite subset of the half-planes whose intersection is the exact
+/// Minkowski sum with the disc, so the expanded piece always contains "within `width` of the
+/// piece" while keeping few vertices (each of them costs in every decision). Expanding the
+/// pieces one by one gives the expansion of the whole polygon, because a Minkowski sum
+/// distributes over a union.
 pub(crate) fn expand_convex(piece: &[DVec2], width: f64) -> Vec<DVec2> {
-    let grown = width / (JOIN_STEP_RAD / 2.0).cos();
-    let mut ring: Vec<(f64, f64)> = piece.iter().map(|p| (p.x, p.y)).collect();
-    if let Some(&first) = ring.first() {
-        ring.push(first);
+    let mut v = piece.to_vec();
+    if signed_area(&v) < 0.0 {
+        v.reverse();
     }
-    let poly = Polygon::new(LineString::from(ring), vec![]);
-    let buffered = if width > 0.0 {
-        poly.buffer_with_style(BufferStyle::new(grown).line_join(LineJoin::Round(JOIN_STEP_RAD)))
-    } else {
-        geo::MultiPolygon::new(vec![poly])
+    let n = v.len();
+    // Outward unit normal of edge i (from vertex i to i + 1), counter-clockwise winding.
+    let normal = |i: usize| {
+        let e = v[(i + 1) % n] - v[i];
+        DVec2::new(e.y, -e.x).normalize_or_zero()
     };
-    let mut points: Vec<Point<f64>> = buffered
-        .iter()
-        .flat_map(|p| p.exterior().points())
-        .collect();
+    let mut points: Vec<Point<f64>> = Vec::new();
+    if width > 0.0 && n >= 3 {
+        for i in 0..n {
+            let (n0, n1) = (normal((i + n - 1) % n), normal(i));
+            if n0 == DVec2::ZERO || n1 == DVec2::ZERO {
+                continue;
+            }
+            // Turn of the outward normal at vertex i: in [0, π) for a convex piece.
+            let turn = n0.perp_dot(n1).atan2(n0.dot(n1)).max(0.0);
+            let k = ((turn / JOIN_STEP_RAD).ceil() as usize).max(1);
+            let step = turn / k as f64;
+            let r = width / (0.5 * step).cos();
+            for j in 0..k {
+                let u = n0.rotate(DVec2::from_angle((j as f64 + 0.5) * step));
+                let p = v[i] + u * r;
+                points.push(Point::new(p.x, p.y));
+            }
+        }
+    } else {
+        points = v.iter().map(|p| Point::new(p.x, p.y)).collect();
+    }
     if points.len() < 3 {
-        // The buffer gave nothing usable: circumscribe a circle of the same width around every
-        // vertex instead (also a superset of the exact expansion).
+        // Degenerate piece: circumscribe a 16-gon of the same width around every vertex
+        // instead (also a superset of the exact expansion).
         points = piece
             .iter()
             .flat_map(|v| {
@@ -252,6 +273,7 @@ pub(crate) fn expand_convex(piece: &[DVec2], width: f64) -> Vec<DVec2> {
             })
             .collect();
     }
+    // The hull drops duplicate and collinear points (e.g. at straight-through vertices).
     let hull = MultiPoint::new(points).convex_hull();
     let mut out: Vec<DVec2> = hull
         .exterior()

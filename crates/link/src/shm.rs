@@ -270,7 +270,7 @@ pub(crate) fn state_services(
     ns: &Namespace,
     id: u32,
 ) -> Result<Services<StateSample>, OpenError> {
-    services(node, &ns.state_service(id), STATE_QUEUE_DEPTH)
+    services(node, &ns.state_service(id), STATE_QUEUE_DEPTH, 0)
 }
 
 pub(crate) fn cmd_services(
@@ -278,7 +278,10 @@ pub(crate) fn cmd_services(
     ns: &Namespace,
     id: u32,
 ) -> Result<Services<VelocityCommand>, OpenError> {
-    services(node, &ns.cmd_service(id), COMMAND_QUEUE_DEPTH)
+    // A history of one: a payload's first command, sent while its publisher's connection to
+    // the plant's subscriber is still being set up, was lost in about one run of two; the
+    // history hands it over when the connection is made.
+    services(node, &ns.cmd_service(id), COMMAND_QUEUE_DEPTH, 1)
 }
 
 /// The publish-subscribe service and its event service. Both sides ask for the same settings,
@@ -287,6 +290,7 @@ fn services<T: std::fmt::Debug + ZeroCopySend + 'static>(
     node: &Node<Svc>,
     name: &str,
     depth: usize,
+    history: usize,
 ) -> Result<Services<T>, OpenError> {
     let sname = ServiceName::new(name).map_err(|e| port_err("service name", name, e))?;
     let pubsub = node
@@ -295,7 +299,7 @@ fn services<T: std::fmt::Debug + ZeroCopySend + 'static>(
         .max_publishers(1)
         .max_subscribers(MAX_SUBSCRIBERS)
         .subscriber_max_buffer_size(depth)
-        .history_size(0)
+        .history_size(history)
         .enable_safe_overflow(true)
         .open_or_create()
         .map_err(|e| port_err("publish-subscribe service", name, e))?;

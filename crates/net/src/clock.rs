@@ -10,20 +10,29 @@ pub fn wall_us() -> u64 {
         .map_or(0, |d| d.as_micros() as u64)
 }
 
-/// Sim time between two plant samples: the last sample's time plus the wall time since,
-/// scaled by the run's speed.
+/// Sim time between two samples of it: the last sample's time plus the wall time since, scaled
+/// by the run's speed — but while the source may only be slow (less than [`STALL_WALL_S`] of
+/// wall time without a sample) at most `max_lead_s` ahead of the last sample. A plant that
+/// stalls for 50 ms on a loaded machine at `--speed 20` has not stopped for 1 s of sim time,
+/// and its payloads must not go into failsafe for it; one silent for a second of wall time has.
 #[derive(Clone, Copy, Debug)]
 pub struct SimClock {
     speed: f64,
+    max_lead_s: f64,
     last_sim_s: f64,
     at: Option<Instant>,
 }
 
+/// Wall time without a sample after which sim time is extrapolated freely.
+pub const STALL_WALL_S: f64 = 1.0;
+
 impl SimClock {
-    /// A clock for a run at `speed` × real time.
-    pub fn new(speed: f64) -> Self {
+    /// A clock for a run at `speed` × real time whose samples come every `max_lead_s` of sim
+    /// time (the plant's sampling period for a payload, the heartbeat period for the GCS).
+    pub fn new(speed: f64, max_lead_s: f64) -> Self {
         Self {
             speed,
+            max_lead_s,
             last_sim_s: 0.0,
             at: None,
         }
@@ -39,9 +48,13 @@ impl SimClock {
 
     /// Estimated sim time now.
     pub fn now_s(&self) -> f64 {
-        match self.at {
-            Some(at) => self.last_sim_s + at.elapsed().as_secs_f64() * self.speed,
-            None => 0.0,
+        let Some(at) = self.at else { return 0.0 };
+        let wall = at.elapsed().as_secs_f64();
+        let lead = wall * self.speed;
+        if wall < STALL_WALL_S {
+            self.last_sim_s + lead.min(self.max_lead_s)
+        } else {
+            self.last_sim_s + lead
         }
     }
 
@@ -53,5 +66,26 @@ impl SimClock {
     /// True once a sample was seen.
     pub fn started(&self) -> bool {
         self.at.is_some()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_slow_source_does_not_run_the_clock_ahead() {
+        let mut c = SimClock::new(1000.0, 0.1);
+        assert_eq!(c.now_s(), 0.0);
+        c.observe(5.0);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        // 20 ms at 1000x would be 20 s; the clock stays within one sample of the last one.
+        let now = c.now_s();
+        assert!((5.0..=5.1).contains(&now), "{now}");
+        c.observe(4.0);
+        assert!(
+            c.now_s() >= 5.0,
+            "an older sample does not move the clock back"
+        );
     }
 }

@@ -15,4 +15,4 @@ mod udp;
 pub use crate::clock::{SimClock, wall_us};
 pub use crate::keyfile::{KeyFileError, generate_key, read_key, write_key};
 pub use crate::layout::RunLayout;
-pub use crate::udp::{MAX_DATAGRAM, multicast_receiver, multicast_sender, unicast};
+pub use crate::udp::{MAX_DATAGRAM, multicast_receiver, multicast_sender, spawn_receiver, unicast};

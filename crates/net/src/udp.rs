@@ -47,6 +47,27 @@ pub fn multicast_sender(interface: Ipv4Addr) -> io::Result<UdpSocket> {
     Ok(socket.into())
 }
 
+/// Receives on `socket` in a thread of its own, handing each datagram (with its source) to
+/// `tx` after `wrap`; the thread ends when the receiving side is dropped or the socket fails.
+pub fn spawn_receiver<T: Send + 'static>(
+    name: &str,
+    socket: UdpSocket,
+    tx: std::sync::mpsc::Sender<T>,
+    wrap: fn(Vec<u8>, SocketAddr) -> T,
+) -> io::Result<()> {
+    std::thread::Builder::new()
+        .name(name.to_string())
+        .spawn(move || {
+            let mut buf = vec![0u8; MAX_DATAGRAM];
+            while let Ok((n, src)) = socket.recv_from(&mut buf) {
+                if tx.send(wrap(buf[..n].to_vec(), src)).is_err() {
+                    return;
+                }
+            }
+        })?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

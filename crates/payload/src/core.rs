@@ -170,12 +170,14 @@ impl Payload {
         self.counters.commands_received += 1;
         self.last_gcs_s = Some(now_s);
         self.gcs_silent = false;
-        // The GCS repeats a command until it sees it took effect: a repeat is a no-op.
+        // The GCS repeats a command until it sees it took effect: a repeat of an applied
+        // command is a no-op; one that could not be applied (e.g. in failsafe) is tried again.
         if self.last_command_seq == Some(command.command_seq) {
             return;
         }
-        self.last_command_seq = Some(command.command_seq);
-        self.apply(now_s, command);
+        if self.apply(now_s, command) {
+            self.last_command_seq = Some(command.command_seq);
+        }
         self.tick(now_s);
     }
 
@@ -258,13 +260,15 @@ impl Payload {
         self.set_mode(t_s, to);
     }
 
-    fn apply(&mut self, now_s: f64, command: &GcsCommand) {
+    /// Applies a GCS command; false when it was ignored in the current mode.
+    fn apply(&mut self, now_s: f64, command: &GcsCommand) -> bool {
         use UavMode as M;
         let ignore = |this: &mut Self, reason| {
             this.events.push_back(Event::CommandIgnored {
                 command_seq: command.command_seq,
                 reason,
-            })
+            });
+            false
         };
         match &command.command {
             Command::Params(params) => {
@@ -272,61 +276,73 @@ impl Payload {
                 if params.uav_id != self.config.id {
                     return ignore(self, "mission is for another UAV");
                 }
-                match Mission::new(params.clone()) {
-                    Ok(mission) => {
-                        let fusion = mesh::FusionConfig {
-                            max_age_s: mission.params.heartbeat_max_age_s,
-                            interval_s: 1.0 / mission.params.heartbeat_hz,
-                        };
-                        if let Err(e) = self.fusion.set_config(fusion) {
-                            self.events.push_back(Event::MissionRejected {
-                                mission_id,
-                                reason: format!("heartbeat fusion: {e}"),
-                            });
-                            return;
-                        }
-                        self.land_point = mission.launch_point;
-                        self.mission = Some(mission);
-                        self.events.push_back(Event::MissionAccepted { mission_id });
+                let mission = match Mission::new(params.clone()) {
+                    Ok(mission) => mission,
+                    Err(e) => {
+                        self.events.push_back(Event::MissionRejected {
+                            mission_id,
+                            reason: e.to_string(),
+                        });
+                        return false;
                     }
-                    Err(e) => self.events.push_back(Event::MissionRejected {
+                };
+                let fusion = mesh::FusionConfig {
+                    max_age_s: mission.params.heartbeat_max_age_s,
+                    interval_s: 1.0 / mission.params.heartbeat_hz,
+                };
+                if let Err(e) = self.fusion.set_config(fusion) {
+                    self.events.push_back(Event::MissionRejected {
                         mission_id,
-                        reason: e.to_string(),
-                    }),
+                        reason: format!("heartbeat fusion: {e}"),
+                    });
+                    return false;
                 }
+                self.land_point = mission.launch_point;
+                self.mission = Some(mission);
+                self.events.push_back(Event::MissionAccepted { mission_id });
+                true
             }
             Command::Launch => match self.mode {
                 M::Ground | M::Landed => {
                     self.hold_point = self.position();
                     self.set_mode(now_s, M::Launch);
+                    true
                 }
-                _ => ignore(self, "launch: already airborne"),
+                _ => ignore(self, "launch: not on the ground"),
             },
             Command::StartMission => match (self.mode, self.mission.is_some()) {
                 (_, false) => ignore(self, "start mission: no mission received"),
-                (M::Launch | M::Hold | M::Mission, true) => self.set_mode(now_s, M::Mission),
+                (M::Launch | M::Hold | M::Mission, true) => {
+                    self.set_mode(now_s, M::Mission);
+                    true
+                }
                 _ => ignore(self, "start mission: not airborne"),
             },
             Command::Recover => match self.mode {
-                M::Launch | M::Mission | M::Hold => self.set_mode(now_s, M::Recover),
+                M::Launch | M::Mission | M::Hold => {
+                    self.set_mode(now_s, M::Recover);
+                    true
+                }
                 _ => ignore(self, "recover: not flying"),
             },
-            Command::Land => {
-                if self.airborne() {
-                    self.land_point = self.position().truncate();
-                    self.set_mode(now_s, M::Land);
-                } else {
-                    ignore(self, "land: on the ground")
-                }
+            Command::Land if self.airborne() && self.mode != M::Failsafe => {
+                self.land_point = self.position().truncate();
+                self.set_mode(now_s, M::Land);
+                true
             }
+            Command::Land => ignore(self, "land: on the ground or in failsafe"),
             Command::Hold => match self.mode {
-                M::Launch | M::Mission | M::Recover | M::Land => self.suspend(now_s, M::Hold),
+                M::Launch | M::Mission | M::Recover | M::Land => {
+                    self.suspend(now_s, M::Hold);
+                    true
+                }
                 _ => ignore(self, "hold: not flying"),
             },
             Command::Resume => match self.mode {
                 M::Hold => {
                     let back = self.resume_mode;
-                    self.set_mode(now_s, back)
+                    self.set_mode(now_s, back);
+                    true
                 }
                 _ => ignore(self, "resume: not holding"),
             },

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use std::net::{SocketAddr, UdpSocket};
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
-use std::sync::mpsc::{Receiver, channel};
+use std::sync::mpsc::channel;
 use std::thread;
 use std::time::{Duration, Instant};
 
@@ -111,7 +111,10 @@ pub fn run(args: PlantArgs) -> Result<()> {
         key.clone(),
     );
     let air_socket = net::unicast(args.air).with_context(|| format!("air socket {}", args.air))?;
-    let air_inbox = spawn_receiver(air_socket.try_clone()?)?;
+    let (air_tx, air_inbox) = channel();
+    net::spawn_receiver("air", air_socket.try_clone()?, air_tx, |bytes, src| {
+        (bytes, src)
+    })?;
     let tap_socket = net::unicast(SocketAddr::from(([0, 0, 0, 0], 0)))?;
     let mut tap = Tap {
         socket: tap_socket,
@@ -242,17 +245,4 @@ impl Tap {
             Err(e) => tracing::warn!(error = %e, "tap: could not seal"),
         }
     }
-}
-
-fn spawn_receiver(socket: UdpSocket) -> Result<Receiver<(Vec<u8>, SocketAddr)>> {
-    let (tx, rx) = channel();
-    thread::Builder::new().name("air".into()).spawn(move || {
-        let mut buf = vec![0u8; net::MAX_DATAGRAM];
-        while let Ok((n, src)) = socket.recv_from(&mut buf) {
-            if tx.send((buf[..n].to_vec(), src)).is_err() {
-                return;
-            }
-        }
-    })?;
-    Ok(rx)
 }

@@ -18,6 +18,9 @@ use crate::radio::{Inbound, Radio};
 
 /// The longest the loop sleeps, so a stop signal is seen promptly.
 const MAX_WAIT: Duration = Duration::from_millis(100);
+/// How far the payload's sim clock may run ahead of the last plant sample while the plant may
+/// only be slow (see `net::SimClock`): a little more than the paper's 0.1 s sampling period.
+const SAMPLE_LEAD_S: f64 = 0.25;
 /// Own heartbeats come back on a LAN multicast group: remember what we sent to tell them from
 /// another board using our id.
 const OWN_ECHOES: usize = 16;
@@ -54,7 +57,7 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
         inbox,
         signer: Signer::new(id, key.clone()),
         verifier: Verifier::new(key, Default::default()),
-        clock: net::SimClock::new(args.speed),
+        clock: net::SimClock::new(args.speed, SAMPLE_LEAD_S),
         sent_seqs: VecDeque::with_capacity(OWN_ECHOES),
         command_seq: 0,
         decisions_sent: 0,

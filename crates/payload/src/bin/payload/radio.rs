@@ -3,8 +3,7 @@
 //! loop, which handles them at its next wake-up (at the latest the next plant sample).
 
 use std::net::{SocketAddr, SocketAddrV4, UdpSocket};
-use std::sync::mpsc::{Receiver, Sender, channel};
-use std::thread;
+use std::sync::mpsc::{Receiver, channel};
 
 use anyhow::{Context, Result};
 
@@ -45,10 +44,10 @@ impl Radio {
                 (s, r, SocketAddr::V4(group))
             }
         };
-        spawn_receiver("radio", mesh_rx, tx.clone(), Inbound::Radio)?;
+        net::spawn_receiver("radio", mesh_rx, tx.clone(), |b, _| Inbound::Radio(b))?;
         let downlink = net::multicast_receiver(args.downlink, args.interface)
             .with_context(|| format!("joining the GCS group {}", args.downlink))?;
-        spawn_receiver("downlink", downlink, tx, Inbound::Gcs)?;
+        net::spawn_receiver("downlink", downlink, tx, |b, _| Inbound::Gcs(b))?;
         let uplink_socket = net::multicast_sender(args.interface).context("uplink socket")?;
         Ok((
             Self {
@@ -85,32 +84,4 @@ fn send(socket: &UdpSocket, bytes: &[u8], to: SocketAddr) {
     if let Err(e) = socket.send_to(bytes, to) {
         tracing::warn!(%to, error = %e, "send failed");
     }
-}
-
-fn spawn_receiver(
-    name: &'static str,
-    socket: UdpSocket,
-    tx: Sender<Inbound>,
-    wrap: fn(Vec<u8>) -> Inbound,
-) -> Result<()> {
-    thread::Builder::new()
-        .name(name.into())
-        .spawn(move || {
-            let mut buf = vec![0u8; net::MAX_DATAGRAM];
-            loop {
-                match socket.recv_from(&mut buf) {
-                    Ok((n, _)) => {
-                        if tx.send(wrap(buf[..n].to_vec())).is_err() {
-                            return; // the main loop ended
-                        }
-                    }
-                    Err(e) => {
-                        tracing::error!(socket = name, error = %e, "receive failed");
-                        return;
-                    }
-                }
-            }
-        })
-        .context("spawning a receiver thread")?;
-    Ok(())
 }
