@@ -200,34 +200,28 @@ fn search(
         return Some(first);
     }
     phase1(vd, reach, active.iter().map(|a| &a.shape), cands);
-    // Usually one of the cheapest few is admissible: select them one by one (cost order, the
-    // earlier on ties) instead of sorting them all; sort only when all of them are tried.
-    if (1..=64).contains(&cands.len()) {
-        let mut untried = u64::MAX >> (64 - cands.len());
-        while untried != 0 {
-            let mut best = untried.trailing_zeros() as usize;
-            let mut rest = untried & (untried - 1);
-            while rest != 0 {
-                let i = rest.trailing_zeros() as usize;
-                rest &= rest - 1;
-                if cands[i].cost < cands[best].cost {
-                    best = i;
-                }
-            }
-            untried &= !(1u64 << best);
-            *tried += 1;
-            if admissible(cands[best].v) {
-                return Some(cands[best].v);
+    // Usually one of the cheapest few is admissible: select those one by one (moved to the
+    // front), and sort the rest only when none of them is. Either way the candidates are tried
+    // (and left for the fallback) in cost order.
+    let few = cands.len().min(4);
+    for j in 0..few {
+        let mut best = j;
+        for i in j + 1..cands.len() {
+            if cands[i].cost < cands[best].cost {
+                best = i;
             }
         }
+        cands.swap(j, best);
+        *tried += 1;
+        if admissible(cands[j].v) {
+            return Some(cands[j].v);
+        }
     }
-    cands.sort_unstable_by(|a, b| a.cost.total_cmp(&b.cost));
-    if cands.len() > 64 {
-        for c in cands.iter() {
-            *tried += 1;
-            if admissible(c.v) {
-                return Some(c.v);
-            }
+    cands[few..].sort_unstable_by(|a, b| a.cost.total_cmp(&b.cost));
+    for c in cands[few..].iter() {
+        *tried += 1;
+        if admissible(c.v) {
+            return Some(c.v);
         }
     }
     let start = cands.len();

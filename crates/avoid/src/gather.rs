@@ -259,9 +259,11 @@ pub(crate) fn gather_obstacles(
         };
         // One pass over the vertices and edges: the edge the own position is least inside of
         // (the quickest way out when inside), the edges the own position violates (all that
-        // `Shape::forbids` needs to test) and the cone of Figure 12 (Figure 12: the ray to the centroid splits the vertices into two half-spaces, and the
-        // vertex with the largest angle on each side gives an edge; angles are compared with
-        // cross products, valid because the own position is outside the convex piece).
+        // `Shape::forbids` needs to test), and the cone of Figure 12: the ray to the centroid
+        // splits the vertices into two half-spaces, the vertex with the largest angle on each
+        // side gives an edge. Angles are compared with cross products (a vertex replaces the
+        // edge when it lies beyond it), valid because the own position is outside the convex
+        // piece, so every vertex lies within less than 180° of the ray.
         let (mut n_out, mut depth) = (DVec2::X, f64::NEG_INFINITY);
         let mut outside = 0u64;
         let (mut right, mut left) = (ray, ray);

@@ -45,7 +45,9 @@
 //!    a velocity towards the obstacle is allowed when it takes longer than `obstacle_tau_s` to
 //!    reach the expanded circle. Polygons (3.3.3) are split once into convex pieces (Figure 10;
 //!    geo's ear-cut triangles merged by Hertel–Mehlhorn), each piece expanded by the safe width
-//!    `R` plus the margin with geo's `Buffer` (Figure 11), and its centroid computed with
+//!    `R` plus the margin (Figure 11: offset edges, corners rounded by tangent segments at
+//!    most 30° apart, so the piece contains the exact expansion and overshoots it by at most
+//!    3.5 % of the width, at the corner vertices only), and its centroid computed with
 //!    equations 6–8 ([`centroid`]). At decision time the ray from the UAV to the centroid splits
 //!    the vertices into two half-spaces and the largest vertex angle on each side gives the
 //!    cone (Figure 12), truncated at `τ` like a circle.

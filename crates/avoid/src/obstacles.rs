@@ -96,7 +96,8 @@ pub(crate) struct Piece {
 
 /// Static obstacles, preprocessed once by [`Obstacles::new`]: circles, and polygons split into
 /// convex pieces (Hertel–Mehlhorn over geo's ear-cut triangles) that are each expanded by the
-/// safe width `R = safe_distance_m` plus `margin_m` (geo's `Buffer`), with their centroids.
+/// safe width `R = safe_distance_m` plus `margin_m` (rounded corners, circumscribed), with
+/// their centroids.
 /// The expansion width is fixed here; `decide` reads only `obstacle_tau_s` and
 /// `obstacle_range_m` from its own parameters.
 #[derive(Clone, Debug, Default)]

@@ -240,7 +240,7 @@ pub(crate) fn expand_convex(piece: &[DVec2], width: f64) -> Vec<DVec2> {
     };
     let mut points: Vec<Point<f64>> = Vec::new();
     if width > 0.0 && n >= 3 {
-        for i in 0..n {
+        for (i, &corner) in v.iter().enumerate() {
             let (n0, n1) = (normal((i + n - 1) % n), normal(i));
             if n0 == DVec2::ZERO || n1 == DVec2::ZERO {
                 continue;
@@ -252,7 +252,7 @@ pub(crate) fn expand_convex(piece: &[DVec2], width: f64) -> Vec<DVec2> {
             let r = width / (0.5 * step).cos();
             for j in 0..k {
                 let u = n0.rotate(DVec2::from_angle((j as f64 + 0.5) * step));
-                let p = v[i] + u * r;
+                let p = corner + u * r;
                 points.push(Point::new(p.x, p.y));
             }
         }
