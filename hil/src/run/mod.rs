@@ -82,7 +82,7 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     let bins = Binaries::next_to_this_exe()?;
     let speed = args.speed.to_string();
     let key_arg = key_path.display().to_string();
-    let scenario_arg = scenario_argument(&name, &scenario, out)?;
+    let scenario_arg = scenario_argument(&name)?;
     let common_key = ["--key".to_string(), key_arg.clone()];
     let group_args = [
         "--downlink".into(),
@@ -337,7 +337,7 @@ fn shut_down(procs: &mut [Proc]) {
 
 /// Built-in scenarios are passed by name; a file by its absolute path (children may run in
 /// another directory).
-fn scenario_argument(name: &str, _scenario: &scenario::Scenario, _out: &Path) -> Result<String> {
+fn scenario_argument(name: &str) -> Result<String> {
     if scenario::builtin(name).is_some() {
         return Ok(name.to_string());
     }
