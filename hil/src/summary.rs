@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 
+use proto::uav_to_uav::UavMode;
 use serde::Serialize;
 
 use crate::separation::{MinSeparation, Violation};
@@ -23,6 +24,33 @@ pub struct UavResult {
     pub distance_from_launch_m: f64,
     /// Its process died or it went silent (a lost UAV, not a lost run).
     pub lost: bool,
+}
+
+impl UavResult {
+    /// The result of scenario UAV `u` that ended at `position` in `mode` (`None`: never heard)
+    /// after `cycles_done` mission cycles and `path_length_m` of flight. Landed means: in mode
+    /// Landed, on the ground, within [`crate::LANDING_TOLERANCE_M`] of its launch point.
+    pub fn new(
+        u: &scenario::Uav,
+        mode: Option<UavMode>,
+        position: [f64; 3],
+        cycles_done: u32,
+        path_length_m: f64,
+    ) -> Self {
+        let from_launch = (position[0] - u.start[0]).hypot(position[1] - u.start[1]);
+        let on_ground = position[2] <= 0.2;
+        Self {
+            id: u.id,
+            final_mode: mode.map_or("never heard".into(), |m| format!("{m:?}")),
+            landed: mode == Some(UavMode::Landed)
+                && on_ground
+                && from_launch <= crate::LANDING_TOLERANCE_M,
+            cycles_done,
+            path_length_m,
+            distance_from_launch_m: from_launch,
+            lost: mode.is_none(),
+        }
+    }
 }
 
 /// Counts of one kind of message over the run.

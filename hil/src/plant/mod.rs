@@ -74,6 +74,8 @@ pub struct PlantCounters {
     pub air: AirCounters,
     /// Steps that started late (the machine could not keep up with `--speed`).
     pub late_steps: u64,
+    /// Times a UAV was made to hold because its payload fell silent.
+    pub command_losses: u64,
 }
 
 /// Runs the plant until SIGINT/SIGTERM or the scenario's duration.
@@ -132,6 +134,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
     let started = Instant::now();
     tracing::info!(uavs = ids.len(), speed = args.speed, "plant up");
     let mut seqs: BTreeMap<u32, u64> = BTreeMap::new();
+    let mut last_command_s: BTreeMap<u32, (f64, Instant)> = BTreeMap::new();
     while !stop.load(Ordering::Relaxed) && plant.t_s() <= scenario.duration_s {
         let deadline = started + wall_period * (plant.step_index() as u32);
         let now = Instant::now();
@@ -150,7 +153,13 @@ pub fn run(args: PlantArgs) -> Result<()> {
         }
         air.deliver_due(t, &air_socket);
         // Commands in (one sample after the payload decided: the link latency of a real HIL).
-        drain_commands(&mut endpoints, &mut plant, &mut tap, &mut counters);
+        drain_commands(
+            &mut endpoints,
+            &mut plant,
+            &mut tap,
+            &mut counters,
+            &mut last_command_s,
+        );
         // States out.
         for (&id, endpoint) in endpoints.iter_mut() {
             let Some(s) = plant.reported_state(id) else {
@@ -179,7 +188,13 @@ pub fn run(args: PlantArgs) -> Result<()> {
         counters.steps += 1;
     }
     // The payloads stop first: what they sent last is still applied and recorded.
-    drain_commands(&mut endpoints, &mut plant, &mut tap, &mut counters);
+    drain_commands(
+        &mut endpoints,
+        &mut plant,
+        &mut tap,
+        &mut counters,
+        &mut last_command_s,
+    );
     counters.tapped = tap.sent;
     counters.air = air.counters;
     tracing::info!(?counters, "plant stopping");
@@ -190,17 +205,42 @@ pub fn run(args: PlantArgs) -> Result<()> {
     Ok(())
 }
 
+/// Like a flight controller whose offboard setpoints stop (PX4's offboard-loss failsafe), a UAV
+/// whose payload sent no command for this long (sim s, and at least [`COMMAND_LOSS_WALL`] of wall
+/// time, so a payload briefly starved of CPU at a high `--speed` is not taken for dead) holds
+/// position instead of flying on with its last command.
+pub const COMMAND_LOSS_S: f64 = 1.0;
+/// See [`COMMAND_LOSS_S`].
+pub const COMMAND_LOSS_WALL: Duration = Duration::from_millis(500);
+
+/// Applies the payloads' new commands; a UAV silent for [`COMMAND_LOSS_S`] is made to hold.
 fn drain_commands(
     endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
     plant: &mut world::Plant,
     tap: &mut Tap,
     counters: &mut PlantCounters,
+    last_command_s: &mut BTreeMap<u32, (f64, Instant)>,
 ) {
+    let t = plant.t_s();
     for (&id, endpoint) in endpoints.iter_mut() {
+        if let Some((last, at)) = last_command_s.get(&id).copied()
+            && t - last > COMMAND_LOSS_S
+            && at.elapsed() > COMMAND_LOSS_WALL
+            && plant.command(id).is_some_and(|c| c != [0.0; 3])
+        {
+            tracing::warn!(
+                id,
+                t_s = t,
+                "no velocity command for {COMMAND_LOSS_S} s: holding"
+            );
+            counters.command_losses += 1;
+            plant.set_command(id, [0.0; 3]).ok();
+        }
         loop {
             match endpoint.try_recv_command() {
                 Ok(Some(c)) => {
                     counters.commands_received += 1;
+                    last_command_s.insert(id, (t, Instant::now()));
                     if plant.set_command(id, c.velocity).is_ok() {
                         let cmd = proto::uav_to_plant::VelocityCommand {
                             t_s: c.t_s,

@@ -200,6 +200,7 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
 
     write_processes(out, &procs, &namespace, &layout)?;
     let mut notes = Vec::new();
+    let mut dead_uavs = Vec::new();
     let mut progress = progress::Progress::new(&layout, scenario.duration_s);
     // Wall-time budget: the scenario's duration at this speed, plus start-up slack.
     let budget =
@@ -231,6 +232,7 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
                     notes.push(format!(
                         "UAV {id}: payload process died ({status}) — a lost UAV"
                     ));
+                    dead_uavs.push(id);
                 }
                 Role::Plant | Role::Recorder => {
                     let msg = format!(
@@ -278,6 +280,13 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     )?;
     if !gcs_ok {
         summary.all_completed = false;
+    }
+    for u in summary
+        .uavs
+        .iter_mut()
+        .filter(|u| dead_uavs.contains(&u.id))
+    {
+        u.lost = true;
     }
     summary.notes.extend(notes);
     crate::sim::write_summary(out, &summary)?;

@@ -5,7 +5,6 @@ use std::fs;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use proto::uav_to_uav::UavMode;
 
 use crate::analysis::analyze;
 use crate::summary::{Summary, TopicCount, UavResult};
@@ -34,20 +33,9 @@ pub fn verdict_from_recording(
                 .get(&u.id)
                 .copied()
                 .unwrap_or([u.start[0], u.start[1], 0.0]);
-            let from_launch = (position[0] - u.start[0]).hypot(position[1] - u.start[1]);
-            let mode = status.map(|s| s.mode);
-            let on_ground = position[2] <= 0.2;
-            UavResult {
-                id: u.id,
-                final_mode: mode.map_or("never heard".into(), |m| format!("{m:?}")),
-                landed: mode == Some(UavMode::Landed)
-                    && on_ground
-                    && from_launch <= crate::LANDING_TOLERANCE_M,
-                cycles_done: status.map_or(0, |s| s.patrol_cycles_done),
-                path_length_m: a.path_length_m.get(&u.id).copied().unwrap_or(0.0),
-                distance_from_launch_m: from_launch,
-                lost: status.is_none(),
-            }
+            let path = a.path_length_m.get(&u.id).copied().unwrap_or(0.0);
+            let cycles = status.map_or(0, |s| s.patrol_cycles_done);
+            UavResult::new(u, status.map(|s| s.mode), position, cycles, path)
         })
         .collect();
     let all_completed = if recovers {

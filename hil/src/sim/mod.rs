@@ -251,18 +251,8 @@ fn summarize(
         .map(|u| {
             let node = &nodes[&u.id];
             let position = plant.true_state(u.id).map_or([0.0; 3], |s| s.position);
-            let from_launch = (position[0] - u.start[0]).hypot(position[1] - u.start[1]);
-            let mode = node.payload.mode();
-            UavResult {
-                id: u.id,
-                final_mode: format!("{mode:?}"),
-                landed: mode == proto::uav_to_uav::UavMode::Landed
-                    && from_launch <= crate::LANDING_TOLERANCE_M,
-                cycles_done: node.cycles_done(),
-                path_length_m: node.path_length_m,
-                distance_from_launch_m: from_launch,
-                lost: false,
-            }
+            let mode = Some(node.payload.mode());
+            UavResult::new(u, mode, position, node.cycles_done(), node.path_length_m)
         })
         .collect();
     let all_completed = if recovers {
