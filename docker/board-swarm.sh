@@ -70,7 +70,7 @@ mkdir -p "$out/board"
 # Both are mode 0600; the board's belongs to the image's user (uid 65532) because the bind mount
 # keeps host owner and mode, and the payload refuses a key others can read. Not root here: the
 # container runs as the calling user instead, who owns the copy.
-"$(dirname "$hil")/payload" keygen "$out/swarm.key" >/dev/null
+"$hil" keygen "$out/swarm.key" >/dev/null
 install -m 0600 "$out/swarm.key" "$out/board/swarm.key"
 if [[ "$(id -u)" == 0 ]]; then
     chown 65532:65532 "$out/board/swarm.key"
@@ -99,7 +99,7 @@ recorder="$(field recorder)"
 say "groups: downlink $downlink, uplink $uplink; air $air, bridge $bridge, recorder $recorder"
 
 docker run --detach --name "$board" --network "$network" --ip "$board_ip" \
-    --user "$board_user" \
+    --user "$board_user" --env NO_COLOR=1 \
     --volume "$out/board/swarm.key:/swarm.key:ro" \
     "$image" --id "$uav" --plant "udp://$bridge" --radio "air://$air" \
     --downlink "$downlink" --uplink "$uplink" --interface "$board_ip" \

@@ -12,7 +12,7 @@ mod missions;
 mod timeline;
 mod view;
 
-pub use crate::missions::{LOST_AFTER_S, missions, recovers, timeline_config};
+pub use crate::missions::{ACK_TIMEOUT_S, LOST_AFTER_S, missions, recovers, timeline_config};
 
 /// Sender id of the GCS on the wire (UAV ids are the scenario's; this one is reserved).
 pub const GCS_ID: u32 = 0xFFFF_FF00;

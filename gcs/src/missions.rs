@@ -83,11 +83,15 @@ pub fn timeline_config(scenario: &Scenario) -> TimelineConfig {
         },
         retry_s: g.command_retry_s,
         lost_after_s: LOST_AFTER_S,
+        ack_timeout_s: ACK_TIMEOUT_S,
     }
 }
 
 /// A UAV not heard for this long (sim s) is lost: the timeline goes on without it.
 pub const LOST_AFTER_S: f64 = 10.0;
+
+/// A heard UAV that has not followed a repeated command for this long (sim s) is reported.
+pub const ACK_TIMEOUT_S: f64 = 30.0;
 
 /// True when the scenario's timeline brings the UAVs back (recover and land).
 pub fn recovers(scenario: &Scenario) -> bool {

@@ -25,6 +25,8 @@ pub struct TimelineConfig {
     pub retry_s: f64,
     /// A UAV silent this long is lost: the timeline goes on without it.
     pub lost_after_s: f64,
+    /// A heard UAV that has not followed a repeated command for this long is reported.
+    pub ack_timeout_s: f64,
 }
 
 /// Where the timeline is.
@@ -63,6 +65,16 @@ pub enum GcsEvent {
         /// The phase it was lost in.
         phase: Phase,
     },
+    /// A UAV is heard but has not done what the phase's command asks for `ack_timeout_s`
+    /// (reported once per phase).
+    NotTakingEffect {
+        /// Sim time.
+        t_s: f64,
+        /// The UAV.
+        id: u32,
+        /// The phase whose command it has not followed.
+        phase: Phase,
+    },
     /// A UAV was heard again after being reported lost.
     UavBack {
         /// Sim time.
@@ -90,6 +102,9 @@ pub struct Timeline {
     current: Current,
     next_send_s: f64,
     started_s: f64,
+    /// When the current phase's command was first sent, and who was reported for ignoring it.
+    command_since_s: Option<f64>,
+    reported: Vec<u32>,
     outbox: VecDeque<GcsCommand>,
     events: VecDeque<GcsEvent>,
 }
@@ -111,6 +126,8 @@ impl Timeline {
             current: Current::None,
             next_send_s: now_s,
             started_s: now_s,
+            command_since_s: None,
+            reported: Vec::new(),
             outbox: VecDeque::new(),
             events: VecDeque::new(),
         }
@@ -177,9 +194,34 @@ impl Timeline {
             }
         }
         self.advance(now_s);
+        self.report_not_taking_effect(now_s);
         if now_s >= self.next_send_s {
             self.next_send_s = now_s + self.config.retry_s;
             self.send_current();
+        }
+    }
+
+    /// Reports, once per phase, each heard UAV that has not followed the phase's command for
+    /// `ack_timeout_s` although it was repeated.
+    fn report_not_taking_effect(&mut self, now_s: f64) {
+        let Some(since) = self.command_since_s else {
+            return;
+        };
+        if now_s - since < self.config.ack_timeout_s {
+            return;
+        }
+        let pending: Vec<u32> = self
+            .active()
+            .filter(|(id, s)| !self.took_effect(**id, s) && !self.reported.contains(id))
+            .map(|(id, _)| *id)
+            .collect();
+        for id in pending {
+            self.reported.push(id);
+            self.events.push_back(GcsEvent::NotTakingEffect {
+                t_s: now_s,
+                id,
+                phase: self.phase,
+            });
         }
     }
 
@@ -221,50 +263,48 @@ impl Timeline {
         known > 0 && self.active().count() == known && self.active().all(|(_, s)| pred(s))
     }
 
+    /// Whether UAV `id` with status `s` has done what the current phase asks of it.
+    fn took_effect(&self, id: u32, s: &UavStatus) -> bool {
+        use UavMode as M;
+        match self.phase {
+            Phase::Params => self
+                .missions
+                .get(&id)
+                .is_some_and(|m| m.mission_id == s.mission_id),
+            // A UAV in failsafe (no plant state) has not taken any command yet: wait for it.
+            Phase::Launch => matches!(
+                s.mode,
+                M::Launch | M::Mission | M::Hold | M::Recover | M::Land
+            ),
+            Phase::StartMission => matches!(s.mode, M::Mission | M::Recover | M::Land | M::Landed),
+            Phase::Recover => matches!(s.mode, M::Recover | M::Land | M::Landed),
+            Phase::Land | Phase::Done => s.mode == M::Landed,
+        }
+    }
+
     fn advance(&mut self, now_s: f64) {
         loop {
             let next = match self.phase {
-                Phase::Params => {
-                    let ok = self.everyone(|s| s.mission_id != 0);
-                    let ids_ok = self.active().all(|(id, s)| {
-                        self.missions
-                            .get(id)
-                            .is_some_and(|m| m.mission_id == s.mission_id)
-                    });
-                    (ok && ids_ok).then_some(Phase::Launch)
-                }
-                // A UAV in failsafe (no plant state) has not taken any command yet: wait.
-                Phase::Launch => self
-                    .everyone(|s| {
-                        matches!(
-                            s.mode,
-                            UavMode::Launch
-                                | UavMode::Mission
-                                | UavMode::Hold
-                                | UavMode::Recover
-                                | UavMode::Land
-                        )
-                    })
-                    .then_some(Phase::StartMission),
-                Phase::StartMission => self
-                    .everyone(|s| {
-                        matches!(
-                            s.mode,
-                            UavMode::Mission | UavMode::Recover | UavMode::Land | UavMode::Landed
-                        )
-                    })
-                    .then_some(Phase::Recover),
-                Phase::Recover => self
-                    .everyone(|s| {
-                        matches!(s.mode, UavMode::Recover | UavMode::Land | UavMode::Landed)
-                    })
-                    .then_some(Phase::Land),
-                Phase::Land => self.all_landed_or_lost().then_some(Phase::Done),
                 Phase::Done => None,
+                Phase::Land => self.all_landed_or_lost().then_some(Phase::Done),
+                phase => {
+                    let known = self.uavs.values().filter(|v| !v.lost).count();
+                    let all = known > 0
+                        && self.active().count() == known
+                        && self.active().all(|(id, s)| self.took_effect(*id, s));
+                    all.then_some(match phase {
+                        Phase::Params => Phase::Launch,
+                        Phase::Launch => Phase::StartMission,
+                        Phase::StartMission => Phase::Recover,
+                        _ => Phase::Land,
+                    })
+                }
             };
             let Some(next) = next else { break };
             self.phase = next;
             self.current = Current::None;
+            self.command_since_s = None;
+            self.reported.clear();
             self.events.push_back(GcsEvent::PhaseChanged {
                 t_s: now_s,
                 phase: next,
@@ -326,6 +366,7 @@ impl Timeline {
     }
 
     fn send_now(&mut self, now_s: f64) {
+        self.command_since_s = Some(now_s);
         self.next_send_s = now_s + self.config.retry_s;
         self.send_current();
     }

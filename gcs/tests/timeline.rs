@@ -14,6 +14,7 @@ fn config() -> TimelineConfig {
         land_at_s: None,
         retry_s: 1.0,
         lost_after_s: 10.0,
+        ack_timeout_s: 30.0,
     }
 }
 
@@ -136,4 +137,29 @@ fn typed_commands_get_their_own_sequence_number() {
     let manual = t.poll_transmit().unwrap();
     assert_eq!(manual.command, Command::Hold);
     assert!(before.iter().all(|s| *s < manual.command_seq));
+}
+
+#[test]
+fn a_uav_that_is_heard_but_never_launches_is_reported_once() {
+    let mut t = timeline(&[113, 112]);
+    t.handle_status(1.0, 113, &status(UavMode::Ground, 3, false, 0));
+    t.handle_status(1.0, 112, &status(UavMode::Ground, 3, false, 0));
+    for k in 5..=60 {
+        t.handle_status(k as f64, 113, &status(UavMode::Launch, 3, false, 0));
+        t.handle_status(k as f64, 112, &status(UavMode::Ground, 3, false, 0));
+        t.handle_timeout(k as f64);
+    }
+    let reports: Vec<GcsEvent> = std::iter::from_fn(|| t.poll_event())
+        .filter(|e| matches!(e, GcsEvent::NotTakingEffect { .. }))
+        .collect();
+    assert_eq!(reports.len(), 1, "{reports:?}");
+    assert!(matches!(
+        reports[0],
+        GcsEvent::NotTakingEffect {
+            id: 112,
+            phase: Phase::Launch,
+            ..
+        }
+    ));
+    assert_eq!(t.phase(), Phase::Launch, "the swarm waits for it");
 }
