@@ -18,6 +18,10 @@ fn python_mcap_reads_every_message() {
         .output();
     match probe {
         Ok(out) if out.status.success() => {}
+        // CI installs the reader (.ci/run), so there a missing reader is a failure, not a skip.
+        _ if std::env::var_os("CI").is_some() => {
+            panic!("CI is set but python3 with the `mcap` module is not found (pip install mcap)")
+        }
         _ => {
             eprintln!("SKIPPED: python3 with the `mcap` module not found (pip install mcap)");
             return;
