@@ -15,6 +15,7 @@
 #   OUT=out/board-swarm   output folder of `hil run` (run.mcap, summary.json, logs/)
 #   BASE_PORT=47000   air = base, bridge = base+1, recorder = base+2
 #   SUBNET=172.29.113.0/24, GATEWAY=172.29.113.1, BOARD_IP=172.29.113.13
+#   NETWORK=swarm-hil-lan  Docker network and Linux bridge name (at most 15 characters)
 #   IMAGE=swarm-hil/payload:dev, HIL=path/to/hil (default: CARGO_TARGET_DIR or target/, release)
 # Exit status: that of `hil run` (0 = PASS).
 set -euo pipefail
@@ -30,8 +31,8 @@ gateway="${GATEWAY:-172.29.113.1}"
 board_ip="${BOARD_IP:-172.29.113.13}"
 image="${IMAGE:-swarm-hil/payload:dev}"
 hil="${HIL:-${CARGO_TARGET_DIR:-$repo/target}/release/hil}"
-network=swarm-hil-lan
-board=swarm-hil-board-113
+network="${NETWORK:-swarm-hil-lan}"  # also the Linux bridge name: at most 15 characters
+board="$network-board-113"
 uav=113
 
 say() { echo "board-swarm: $*"; }
@@ -104,6 +105,13 @@ docker run --detach --name "$board" --network "$network" --ip "$board_ip" \
     "$image" --id "$uav" --plant "udp://$bridge" --radio "air://$air" \
     --downlink "$downlink" --uplink "$uplink" --interface "$board_ip" \
     --recorder "$recorder" --key /swarm.key --speed "$speed" >/dev/null
+# A board that cannot start (key refused, bad address) would leave the GCS waiting for it until
+# the wall-time budget runs out: stop the run at once instead.
+sleep 2
+if [[ "$(docker inspect -f '{{.State.Running}}' "$board")" != true ]]; then
+    docker logs "$board" >&2 || true
+    die "the board container stopped right after its start (its log is above)"
+fi
 say "board container $board up at $(docker inspect -f '{{range .NetworkSettings.Networks}}{{.IPAddress}}{{end}}' "$board")"
 
 status=0
