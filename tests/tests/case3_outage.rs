@@ -33,15 +33,27 @@ fn case3_outage_drops_uav1_heartbeats_only_in_its_window() {
     let mut dropped_from = 0;
     let mut dropped_to = 0;
     let mut delivered_around = 0;
-    for m in common::recording(&out) {
-        if m.topic != record::topics::AIR_DELIVERY {
+    use proto::air_to_recorder::{AirReport, DropReason, Outcome};
+    let reports: Vec<AirReport> = common::recording(&out)
+        .iter()
+        .filter(|m| m.topic == record::topics::AIR_DELIVERY)
+        .map(|m| m.json().expect("air report JSON"))
+        .collect();
+    // The air learns a UAV's address from the UAV's own first heartbeat: until then a copy for
+    // it cannot be addressed, and only until then.
+    let mut first_heard = std::collections::BTreeMap::new();
+    for r in &reports {
+        first_heard.entry(r.from).or_insert(r.t_s);
+    }
+    for r in reports {
+        if r.outcome == Outcome::Dropped(DropReason::ReceiverUnknown) {
+            let heard = first_heard.get(&r.to).copied().unwrap_or(f64::INFINITY);
+            assert!(heard >= r.t_s, "{} was heard at {heard} s: {r:?}", r.to);
             continue;
         }
-        let r: proto::air_to_recorder::AirReport = m.json().expect("air report JSON");
         if r.from != 1 && r.to != 1 {
             continue;
         }
-        use proto::air_to_recorder::{DropReason, Outcome};
         let inside = r.t_s > window_from + edge && r.t_s < window_to - edge;
         let outside = r.t_s < window_from - edge || r.t_s > window_to + edge;
         if inside {

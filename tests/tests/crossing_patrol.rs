@@ -117,6 +117,7 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
         "decision",
         "gcs_command",
         "velocity_command",
+        "air_delivery",
     ] {
         let (sent, recorded) = (&msgs[kind]["sent"], &msgs[kind]["recorded"]);
         assert!(

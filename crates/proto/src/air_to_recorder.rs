@@ -47,4 +47,7 @@ pub enum DropReason {
     ReceiverOutage,
     /// The air could not parse the datagram.
     Unparseable,
+    /// The air has not yet heard a verified datagram from the receiver, so it does not know
+    /// where to send the copy (a UAV's first seconds, before its own first heartbeat).
+    ReceiverUnknown,
 }

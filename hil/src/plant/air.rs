@@ -17,12 +17,14 @@ pub struct AirCounters {
     pub received: u64,
     /// Copies delivered.
     pub delivered: u64,
-    /// Copies dropped by the link model.
+    /// Copies not delivered, whatever the reason (the link model, or an unknown receiver).
     pub dropped: u64,
+    /// Of the dropped copies: those for a receiver whose radio address was not known yet.
+    pub receiver_unknown: u64,
     /// Datagrams that did not decode (not forwarded).
     pub unparseable: u64,
-    /// Copies for a receiver whose radio address is not known yet.
-    pub receiver_unknown: u64,
+    /// Reports sent to the recorder: one per copy decided, one per unparseable datagram.
+    pub reports: u64,
 }
 
 /// The emulator's state.
@@ -59,6 +61,7 @@ impl AirEmulator {
         self.counters.received += 1;
         let Ok((header, Message::Heartbeat(_))) = proto::decode(&bytes) else {
             self.counters.unparseable += 1;
+            self.counters.reports += 1;
             return vec![AirReport {
                 t_s: t,
                 from: 0,
@@ -72,7 +75,14 @@ impl AirEmulator {
         }
         let mut reports = Vec::new();
         for (to, fate) in self.model.route(t, header.sender, positions) {
+            // The fate goes to the recorder now, so a copy the air cannot address is a drop
+            // now, not a "delivered" that never leaves.
             let outcome = match fate {
+                world::Fate::Deliver { .. } if !self.addresses.contains_key(&to) => {
+                    self.counters.dropped += 1;
+                    self.counters.receiver_unknown += 1;
+                    Outcome::Dropped(DropReason::ReceiverUnknown)
+                }
                 world::Fate::Deliver { latency_s } => {
                     self.queue.push(t + latency_s, (to, bytes.clone()));
                     Outcome::Delivered {
@@ -84,6 +94,7 @@ impl AirEmulator {
                     Outcome::Dropped(drop_reason(reason))
                 }
             };
+            self.counters.reports += 1;
             reports.push(AirReport {
                 t_s: t,
                 from: header.sender,
@@ -98,14 +109,12 @@ impl AirEmulator {
     /// Sends every copy due at sim time `t`.
     pub fn deliver_due(&mut self, t: f64, socket: &UdpSocket) {
         while let Some((_, (to, bytes))) = self.queue.pop_due(t) {
-            match self.addresses.get(&to) {
-                Some(addr) => {
-                    self.counters.delivered += 1;
-                    if let Err(e) = socket.send_to(&bytes, addr) {
-                        tracing::warn!(to, error = %e, "air: send failed");
-                    }
+            // Queued only with a known address, and addresses are never forgotten.
+            if let Some(addr) = self.addresses.get(&to) {
+                self.counters.delivered += 1;
+                if let Err(e) = socket.send_to(&bytes, addr) {
+                    tracing::warn!(to, error = %e, "air: send failed");
                 }
-                None => self.counters.receiver_unknown += 1,
             }
         }
     }

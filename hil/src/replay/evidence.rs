@@ -471,6 +471,7 @@ pub fn reason_name(r: DropReason) -> &'static str {
         DropReason::SenderOutage => "SenderOutage",
         DropReason::ReceiverOutage => "ReceiverOutage",
         DropReason::Unparseable => "Unparseable",
+        DropReason::ReceiverUnknown => "ReceiverUnknown",
     }
 }
 

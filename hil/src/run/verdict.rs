@@ -113,6 +113,7 @@ fn add_sender_counts(
             add("state", "sent", &v["states_published"]);
             add("heartbeat", "delivered", &v["air"]["delivered"]);
             add("heartbeat", "dropped", &v["air"]["dropped"]);
+            add("air_delivery", "sent", &v["air"]["reports"]);
         } else if name == "gcs.json" {
             add("gcs_command", "sent", &v["commands_sent"]);
         }

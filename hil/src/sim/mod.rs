@@ -141,6 +141,7 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                     }
                     Routed::Heartbeat(bytes) => {
                         let fates = air.route(t, id, &|j| plant.true_state(j).map(|s| s.position));
+                        let reports = fates.len() as u64;
                         let c = counts.entry("heartbeat".into()).or_default();
                         for (to, fate) in fates {
                             let report = node::air_report(t, id, to, &bytes, &fate);
@@ -159,6 +160,7 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                             }
                             sink.record(t, Recorded::Air(&report));
                         }
+                        counts.entry("air_delivery".into()).or_default().sent += reports;
                     }
                     Routed::Status(bytes) => {
                         counts.entry("status".into()).or_default().delivered += 1;

@@ -316,6 +316,7 @@ pub fn any_air() -> impl Strategy<Value = AirReport> {
         Just(DropReason::SenderOutage),
         Just(DropReason::ReceiverOutage),
         Just(DropReason::Unparseable),
+        Just(DropReason::ReceiverUnknown),
     ];
     let outcome = prop_oneof![
         (0.0..1e6f32).prop_map(|latency_ms| Outcome::Delivered { latency_ms }),
