@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use avoid::{DecisionMode, Fallback, Side, Source};
+use avoid::{ConstraintKind, DecisionMode, Fallback, Side, Source};
 use proto::air_to_recorder::{DropReason, Outcome};
 use proto::uav_to_uav::Entry;
 use serde::Serialize;
@@ -141,6 +141,9 @@ pub enum Evidence {
         cross: Option<f64>,
         /// This UAV's decisions whose constraint from the other had side `left`.
         left_decisions: u64,
+        /// Of its constraints from the other: those that kept a left-to-left pass already
+        /// under way outside the cone (`cone_left_kept`, the rule's documented exception).
+        left_kept: u64,
         /// Sides of all its constraints from the other, by side.
         sides: BTreeMap<String, u64>,
     },
@@ -383,12 +386,17 @@ pub fn no_admissible(cx: &Context<'_>, a: u32) -> Option<Evidence> {
 pub fn wrong_side(cx: &Context<'_>, a: u32, b: u32) -> Option<Evidence> {
     let t = cx.timeline;
     let mut sides: BTreeMap<String, u64> = BTreeMap::new();
+    let mut left_kept = 0;
     for (_, d) in t.decisions_in(a, cx.at_s - cx.window_s, cx.t_end_s) {
         for c in &d.constraints {
-            if matches!(c.source, Source::Neighbour { id, .. } if id == b)
-                && let Some(side) = c.side
-            {
+            if !matches!(c.source, Source::Neighbour { id, .. } if id == b) {
+                continue;
+            }
+            if let Some(side) = c.side {
                 *sides.entry(side_name(side).into()).or_default() += 1;
+            }
+            if c.kind == ConstraintKind::ConeLeftKept {
+                left_kept += 1;
             }
         }
     }
@@ -401,6 +409,7 @@ pub fn wrong_side(cx: &Context<'_>, a: u32, b: u32) -> Option<Evidence> {
         .then_some(Evidence::WrongSide {
             cross,
             left_decisions,
+            left_kept,
             sides,
         })
 }

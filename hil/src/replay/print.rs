@@ -112,11 +112,20 @@ pub fn cause_text(uav: u32, other: u32, e: &Evidence) -> String {
         Evidence::WrongSide {
             cross,
             left_decisions,
+            left_kept,
             sides,
         } => {
-            let mut s = format!(
-                "wrong side pass: {uav} and {other} passed on the left (pass-on-the-right rule not followed)"
-            );
+            let mut s = if *left_kept > 0 && left_kept >= left_decisions {
+                format!(
+                    "left pass kept: {uav} and {other} passed on the left; they were already \
+                     passing left to left outside the cone (the rule's exception, see avoid's \
+                     \"Pass on the right\")"
+                )
+            } else {
+                format!(
+                    "wrong side pass: {uav} and {other} passed on the left (pass-on-the-right rule not followed)"
+                )
+            };
             if let Some(c) = cross {
                 let _ = write!(s, "; r × v at closest approach = {c:.1} m²/s (< 0: left)");
             }
@@ -131,6 +140,9 @@ pub fn cause_text(uav: u32, other: u32, e: &Evidence) -> String {
                     "; {left_decisions} constraints chose the left (sides {})",
                     counts(sides)
                 );
+            }
+            if *left_kept > 0 {
+                let _ = write!(s, "; {left_kept} of them kept the left (cone_left_kept)");
             }
             s
         }

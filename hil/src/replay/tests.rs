@@ -44,6 +44,8 @@ struct Run {
     link: bool,
     /// Side of the decisions' constraint from the other; `None`: no constraint.
     side: Option<Side>,
+    /// Kind of that constraint.
+    kind: ConstraintKind,
     /// Decisions have no admissible velocity.
     stuck: bool,
     /// UAV 1 stops sending at this time.
@@ -54,6 +56,7 @@ const GOOD: Run = Run {
     b_y: 3.0,
     link: true,
     side: Some(Side::Right),
+    kind: ConstraintKind::ConeRightOnly,
     stuck: false,
     silent_from: 99.0,
 };
@@ -109,7 +112,7 @@ fn decision(other: u32, run: &Run) -> Decision {
                 priority: 2,
                 effort: 1.0,
             },
-            kind: ConstraintKind::ConeRightOnly,
+            kind: run.kind,
             distance_m: 20.0,
             time_to_collision_desired_s: Some(1.0),
             time_to_collision_chosen_s: None,
@@ -253,6 +256,28 @@ fn a_pass_on_the_left_is_a_wrong_side_pass() {
     };
     assert!(cross.unwrap() < 0.0);
     assert!(*left_decisions > 0);
+    assert!(!d.encounters[0].causes[0].text.contains("exception"));
+}
+
+#[test]
+fn a_left_pass_kept_by_the_rules_exception_says_so() {
+    let d = run_diagnosis(Run {
+        b_y: -3.0,
+        side: Some(Side::Left),
+        kind: ConstraintKind::ConeLeftKept,
+        ..GOOD
+    });
+    assert_eq!(kinds(&d, 1), ["wrong_side"]);
+    let cause = &d.encounters[0].causes[0];
+    let Evidence::WrongSide { left_kept, .. } = &cause.evidence else {
+        panic!("not a wrong side: {:?}", d.encounters[0].causes)
+    };
+    assert!(*left_kept > 0);
+    assert!(
+        cause.text.contains("the rule's exception"),
+        "{}",
+        cause.text
+    );
 }
 
 #[test]
