@@ -315,6 +315,27 @@ fn payload_refuses_bad_arguments_with_a_message() {
             "key",
         ),
         (
+            "missing --radio",
+            with(&["--id", "1", "--no-key"]),
+            "--radio",
+        ),
+        (
+            "missing --uplink",
+            vec![
+                "--id",
+                "1",
+                "--radio",
+                &radio,
+                "--downlink",
+                &down,
+                "--no-key",
+            ]
+            .into_iter()
+            .map(String::from)
+            .collect(),
+            "--uplink",
+        ),
+        (
             "key file missing",
             with(&[
                 "--id",
@@ -342,25 +363,28 @@ fn payload_refuses_bad_arguments_with_a_message() {
 fn keygen_writes_a_private_key_and_never_overwrites() {
     let b = common::bins();
     let dir = common::out_dir("keygen");
-    let f = dir.join("swarm.key");
-    let p = f.display().to_string();
-    let o = run(&b.hil, &["keygen", &p]);
-    assert!(o.status.success(), "{}", text(&o));
-    let mode = std::fs::metadata(&f)
-        .expect("key file")
-        .permissions()
-        .mode()
-        & 0o777;
-    assert_eq!(mode, 0o600, "key file mode {mode:o}");
-    let key = net::read_key(&f).expect("the key reads back");
-    let before = std::fs::read(&f).expect("key bytes");
-    let again = run(&b.hil, &["keygen", &p]);
-    assert_clean_failure(&again, "hil keygen on an existing file");
-    assert_eq!(
-        std::fs::read(&f).expect("key bytes"),
-        before,
-        "the key was overwritten"
-    );
-    assert_eq!(net::read_key(&f).expect("key").to_hex(), key.to_hex());
+    // `payload keygen` is what a board's user runs, with no flight options.
+    for (name, bin) in [("hil", &b.hil), ("payload", &b.payload)] {
+        let f = dir.join(format!("{name}.key"));
+        let p = f.display().to_string();
+        let o = run(bin, &["keygen", &p]);
+        assert!(o.status.success(), "{name} keygen: {}", text(&o));
+        let mode = std::fs::metadata(&f)
+            .expect("key file")
+            .permissions()
+            .mode()
+            & 0o777;
+        assert_eq!(mode, 0o600, "{name} keygen: key file mode {mode:o}");
+        let key = net::read_key(&f).expect("the key reads back");
+        let before = std::fs::read(&f).expect("key bytes");
+        let again = run(bin, &["keygen", &p]);
+        assert_clean_failure(&again, &format!("{name} keygen on an existing file"));
+        assert_eq!(
+            std::fs::read(&f).expect("key bytes"),
+            before,
+            "{name} keygen: the key was overwritten"
+        );
+        assert_eq!(net::read_key(&f).expect("key").to_hex(), key.to_hex());
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -10,7 +10,12 @@ use clap::{Parser, Subcommand};
 /// avoidance, linked to the plant (shared memory or the UDP bridge) and to the mesh and the GCS
 /// over UDP.
 #[derive(Debug, Parser)]
-#[command(name = "payload", version, args_conflicts_with_subcommands = true)]
+#[command(
+    name = "payload",
+    version,
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
 pub struct Args {
     #[command(subcommand)]
     pub command: Option<Sub>,
@@ -41,15 +46,17 @@ pub struct FlyArgs {
     /// Run namespace of the iceoryx2 services (as given to `hil plant`).
     #[arg(long, default_value = "swarm")]
     pub namespace: String,
+    // The three below are `Option`s only so that `payload keygen FILE` parses without them;
+    // clap requires them whenever the payload flies.
     /// Radio: `air://HOST:PORT` (the air emulator) or `multicast://GROUP:PORT` (a real LAN).
-    #[arg(long)]
-    pub radio: String,
+    #[arg(long, required = true)]
+    pub radio: Option<String>,
     /// GCS → UAV multicast group.
-    #[arg(long)]
-    pub downlink: SocketAddrV4,
+    #[arg(long, required = true)]
+    pub downlink: Option<SocketAddrV4>,
     /// UAV → GCS multicast group (status and heartbeats as sent).
-    #[arg(long)]
-    pub uplink: SocketAddrV4,
+    #[arg(long, required = true)]
+    pub uplink: Option<SocketAddrV4>,
     /// Address of the interface for the multicast groups and the radio socket.
     #[arg(long, default_value = "127.0.0.1")]
     pub interface: Ipv4Addr,
@@ -103,8 +110,19 @@ impl FlyArgs {
         }
     }
 
+    /// The GCS groups: (downlink, uplink).
+    pub fn groups(&self) -> Result<(SocketAddrV4, SocketAddrV4)> {
+        match (self.downlink, self.uplink) {
+            (Some(down), Some(up)) => Ok((down, up)),
+            _ => bail!("--downlink and --uplink are required to fly"),
+        }
+    }
+
     pub fn radio_addr(&self) -> Result<RadioAddr> {
-        let r = self.radio.as_str();
+        let r = self
+            .radio
+            .as_deref()
+            .context("--radio is required to fly")?;
         if let Some(addr) = r.strip_prefix("air://") {
             return Ok(RadioAddr::Air(
                 addr.parse()

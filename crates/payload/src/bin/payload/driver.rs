@@ -47,6 +47,7 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
     // Check every address before opening anything.
     let plant_addr = args.plant_addr()?;
     args.radio_addr()?;
+    args.groups()?;
     let (radio, inbox) = Radio::open(args)?;
     let link = crate::plant_link::open(&plant_addr, &args.namespace, id, key.clone())?;
     let core = Payload::new(PayloadConfig::new(id))?;

@@ -45,8 +45,9 @@ impl Radio {
             }
         };
         net::spawn_receiver("radio", mesh_rx, tx.clone(), |b, _| Inbound::Radio(b))?;
-        let downlink = net::multicast_receiver(args.downlink, args.interface)
-            .with_context(|| format!("joining the GCS group {}", args.downlink))?;
+        let (downlink_group, uplink) = args.groups()?;
+        let downlink = net::multicast_receiver(downlink_group, args.interface)
+            .with_context(|| format!("joining the GCS group {downlink_group}"))?;
         net::spawn_receiver("downlink", downlink, tx, |b, _| Inbound::Gcs(b))?;
         let uplink_socket = net::multicast_sender(args.interface).context("uplink socket")?;
         Ok((
@@ -54,7 +55,7 @@ impl Radio {
                 mesh,
                 mesh_dest,
                 uplink_socket,
-                uplink: args.uplink,
+                uplink,
                 recorder: args.recorder,
             },
             rx,
