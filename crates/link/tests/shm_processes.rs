@@ -16,12 +16,16 @@ fn main() -> ExitCode {
     if let Ok(spec) = std::env::var(CHILD_ENV) {
         return child(&spec);
     }
-    let tests: [(&str, fn()); 2] = [
+    let tests: [(&str, fn()); 3] = [
         (
             "samples_and_commands_cross_processes",
             samples_and_commands_cross_processes,
         ),
         ("killed_payload_is_cleaned_up", killed_payload_is_cleaned_up),
+        (
+            "a_crashed_run_is_cleaned_up_by_the_next_start",
+            a_crashed_run_is_cleaned_up_by_the_next_start,
+        ),
     ];
     for (name, test) in tests {
         print!("test {name} ... ");
@@ -129,4 +133,20 @@ fn killed_payload_is_cleaned_up() {
     assert_eq!(cleaned, 1);
     assert_eq!(ns.resource_files(), Vec::<std::path::PathBuf>::new());
     assert!(!link::namespaces_on_disk().contains(&ns));
+}
+
+/// What `hil run` does before it starts: sweep every namespace on the machine, not only its own
+/// fresh one, so a run that crashed (SIGKILL: no destructor ran) leaves nothing behind for long.
+fn a_crashed_run_is_cleaned_up_by_the_next_start() {
+    let crashed = Namespace::unique();
+    let mut child = spawn_child("hang", &crashed, 9);
+    wait_for_ready(&mut child);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!crashed.resource_files().is_empty());
+
+    let cleaned = link::cleanup_dead_nodes().unwrap();
+    assert!(cleaned >= 1, "cleaned {cleaned} dead nodes");
+    assert_eq!(crashed.resource_files(), Vec::<std::path::PathBuf>::new());
+    assert!(!link::namespaces_on_disk().contains(&crashed));
 }

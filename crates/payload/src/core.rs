@@ -190,8 +190,15 @@ impl Payload {
 
     /// The sim time at which [`Payload::handle_timeout`] must be called at the latest.
     pub fn poll_timeout(&self) -> f64 {
-        let stale = self.state_received_s + self.config.plant_stale_s;
-        self.next_command_s.min(self.next_heartbeat_s).min(stale)
+        let next = self.next_command_s.min(self.next_heartbeat_s);
+        // The plant-stale deadline matters only while it can still fire: once the failsafe is
+        // taken (or before the first sample) waiting for it would wake the driver at once, for
+        // ever.
+        if self.state.is_some() && self.mode != UavMode::Failsafe {
+            next.min(self.state_received_s + self.config.plant_stale_s)
+        } else {
+            next
+        }
     }
 
     /// The next datagram to send.

@@ -245,8 +245,20 @@ fn a_stale_plant_commands_zero_velocity_and_recovers() {
     b.run_until(5.0, |b| b.t > b.t.floor() + 0.85);
     // No state sample for 2 s: the driver calls handle_timeout.
     let t = b.t + 2.0;
+    let deadline = b.uav.poll_timeout();
+    assert!(
+        deadline <= b.t + 1.0 + 1e-9,
+        "the stale deadline {deadline} is part of the next timeout"
+    );
     b.uav.handle_timeout(t);
     assert_eq!(b.uav.mode(), UavMode::Failsafe);
+    // The stale deadline has passed and its failsafe is taken: the next wake-up is the next
+    // command, not "now" again (a driver would spin).
+    assert!(
+        b.uav.poll_timeout() > t,
+        "poll_timeout {} not after {t} in failsafe",
+        b.uav.poll_timeout()
+    );
     let mut last = None;
     while let Some(tx) = b.uav.poll_transmit() {
         if let Transmit::Command(c) = tx {

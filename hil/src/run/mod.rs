@@ -79,6 +79,13 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
         },
     );
     let namespace = link::Namespace::unique();
+    // A run that crashed or was SIGKILLed left its dead nodes' files in its own namespace: the
+    // next start on the machine sweeps them (live runs' nodes are never touched).
+    match link::cleanup_dead_nodes() {
+        Ok(0) => {}
+        Ok(n) => tracing::info!(n, "cleaned up the dead iceoryx2 nodes of earlier runs"),
+        Err(e) => tracing::warn!(error = %e, "could not clean up dead iceoryx2 nodes"),
+    }
     let bins = Binaries::next_to_this_exe()?;
     let speed = args.speed.to_string();
     let key_arg = key_path.display().to_string();

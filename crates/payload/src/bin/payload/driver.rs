@@ -6,7 +6,7 @@ use std::collections::VecDeque;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Receiver;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use link::PayloadLink;
@@ -24,6 +24,8 @@ const SAMPLE_LEAD_S: f64 = 0.25;
 /// Own heartbeats come back on a LAN multicast group: remember what we sent to tell them from
 /// another board using our id.
 const OWN_ECHOES: usize = 16;
+/// How often a payload that has not had a state sample yet says so.
+const NO_SAMPLE_WARNING: Duration = Duration::from_secs(10);
 
 struct Driver {
     core: Payload,
@@ -36,6 +38,8 @@ struct Driver {
     sent_seqs: VecDeque<u64>,
     command_seq: u64,
     decisions_sent: u64,
+    up_at: Instant,
+    waiting_since: Instant,
 }
 
 /// Flies until SIGINT or SIGTERM.
@@ -62,6 +66,8 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
         sent_seqs: VecDeque::with_capacity(OWN_ECHOES),
         command_seq: 0,
         decisions_sent: 0,
+        up_at: Instant::now(),
+        waiting_since: Instant::now(),
     };
     tracing::info!("payload up");
     while !stop.load(Ordering::Relaxed) {
@@ -84,8 +90,14 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
 impl Driver {
     /// One wake-up of the loop.
     fn turn(&mut self) -> Result<()> {
-        let until_deadline = (self.core.poll_timeout() - self.clock.now_s()).max(0.0);
-        let wait = self.clock.wall_for(until_deadline).min(MAX_WAIT);
+        // Sim time starts with the first sample: until then there is no deadline to keep.
+        let wait = if self.clock.started() {
+            let until_deadline = (self.core.poll_timeout() - self.clock.now_s()).max(0.0);
+            self.clock.wall_for(until_deadline).min(MAX_WAIT)
+        } else {
+            self.warn_while_no_sample();
+            MAX_WAIT
+        };
         let sample = match self.link.wait_state(wait) {
             Ok(s) => s,
             Err(e) => {
@@ -108,6 +120,18 @@ impl Driver {
             None => {}
         }
         self.flush()
+    }
+
+    /// A payload whose plant never speaks (not started yet, or a wrong `--namespace` or
+    /// `--plant`) says so every [`NO_SAMPLE_WARNING`] instead of waiting in silence.
+    fn warn_while_no_sample(&mut self) {
+        if self.waiting_since.elapsed() >= NO_SAMPLE_WARNING {
+            tracing::warn!(
+                waited_s = self.up_at.elapsed().as_secs(),
+                "no state sample from the plant yet (is it running, with this --namespace / --plant?)"
+            );
+            self.waiting_since = Instant::now();
+        }
     }
 
     fn drain_inbox(&mut self) {
