@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use proto::{Message, Signer, Verifier};
 
-use crate::timeline::{Phase, Timeline};
+use crate::timeline::{GcsEvent, Phase, Timeline};
 use crate::view::SwarmView;
 use crate::{GCS_ID, manual, missions, timeline_config};
 
@@ -88,6 +88,8 @@ pub fn run(
     };
     let on_terminal = std::io::stdout().is_terminal();
     let mut last_render = Instant::now();
+    // UAVs that did not do what they were told, or fell silent: for the summary and the view.
+    let mut reports: Vec<serde_json::Value> = Vec::new();
     loop {
         if stop.load(Ordering::Relaxed) {
             tracing::warn!("stopped before every UAV landed");
@@ -111,6 +113,10 @@ pub fn run(
         gcs.flush()?;
         while let Some(event) = gcs.timeline.poll_event() {
             tracing::info!(t_s = now_s, ?event, "gcs");
+            if let Some((t_s, id, what)) = report_of(&event) {
+                gcs.view.report(format!("t = {t_s:.1} s: UAV {id} {what}"));
+                reports.push(serde_json::json!({ "t_s": t_s, "id": id, "what": what }));
+            }
             if !on_terminal {
                 println!("t={now_s:.1}s {event:?}");
             }
@@ -140,6 +146,7 @@ pub fn run(
             "rejected": gcs.verifier.counters(),
             "uavs": statuses,
             "lost": gcs.timeline.lost(),
+            "reports": reports,
         });
         std::fs::write(path, serde_json::to_vec_pretty(&report)?)
             .with_context(|| format!("writing {}", path.display()))?;
@@ -210,4 +217,17 @@ fn spawn_stdin(tx: Sender<Inbound>) -> Result<()> {
         }
     })?;
     Ok(())
+}
+
+/// The events a person must hear of: a UAV that does not follow a command, or is lost.
+fn report_of(event: &GcsEvent) -> Option<(f64, u32, String)> {
+    match event {
+        GcsEvent::NotTakingEffect { t_s, id, phase } => {
+            Some((*t_s, *id, format!("did not follow the {phase:?} command")))
+        }
+        GcsEvent::UavLost { t_s, id, phase } => {
+            Some((*t_s, *id, format!("lost in the {phase:?} phase")))
+        }
+        _ => None,
+    }
 }

@@ -14,9 +14,19 @@ pub struct SwarmView {
     pub entries: BTreeMap<u32, (Entry, f64)>,
     /// Closest horizontal distance between two airborne UAVs seen so far (m, pair).
     pub min_separation: Option<(f64, u32, u32)>,
+    /// The GCS's reports (a UAV that does not follow a command, a lost one), newest last.
+    reports: Vec<String>,
 }
 
+/// Reports shown under the table; all of them are in the log and in the counters file.
+const REPORTS_SHOWN: usize = 5;
+
 impl SwarmView {
+    /// A report to show under the table.
+    pub fn report(&mut self, line: String) {
+        self.reports.push(line);
+    }
+
     /// A heartbeat's own entry (the sender's own state) heard at sim time `now_s`.
     pub fn observe(&mut self, now_s: f64, own: &Entry) {
         self.entries.insert(own.id, (*own, now_s));
@@ -70,6 +80,10 @@ impl SwarmView {
                 let _ = writeln!(out, "minimum separation so far: {d:.1} m ({a}–{b})");
             }
             None => out.push_str("minimum separation so far: -\n"),
+        }
+        let first = self.reports.len().saturating_sub(REPORTS_SHOWN);
+        for line in &self.reports[first..] {
+            let _ = writeln!(out, "! {line}");
         }
         out.push_str("type: launch|start|recover|land|hold|resume [all|ID ...]\n");
         out

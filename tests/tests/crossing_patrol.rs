@@ -128,15 +128,38 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
             mismatches.push(format!("{kind}: sent {sent}, recorded {recorded}"));
         }
     }
-    // Per UAV, for the message: what its payload counted and what the recording holds.
+    // Per UAV: what its payload counted and what the recording holds.
     let mut per_uav: BTreeMap<u32, String> = BTreeMap::new();
     for u in &scenario.uavs {
         let c = common::read_json(&out.join(format!("counters/payload-{}.json", u.id)));
+        let recorded = |topic: String| counts.get(&topic).copied().unwrap_or(0);
+        for (what, sent, topic) in [
+            (
+                "commands",
+                &c["counters"]["commands_sent"],
+                record::topics::uav_cmd(u.id),
+            ),
+            (
+                "heartbeats",
+                &c["counters"]["heartbeats_sent"],
+                record::topics::uav_heartbeat(u.id),
+            ),
+            (
+                "decisions",
+                &c["decisions_sent"],
+                record::topics::uav_decision(u.id),
+            ),
+        ] {
+            let (sent, recorded) = (sent.as_u64().unwrap_or(0), recorded(topic));
+            if sent != recorded {
+                mismatches.push(format!(
+                    "UAV {}: {what} sent {sent}, recorded {recorded}",
+                    u.id
+                ));
+            }
+        }
         let sent = c["counters"]["commands_sent"].as_u64().unwrap_or(0);
-        let recorded = counts
-            .get(&record::topics::uav_cmd(u.id))
-            .copied()
-            .unwrap_or(0);
+        let recorded = recorded(record::topics::uav_cmd(u.id));
         per_uav.insert(
             u.id,
             format!(
@@ -151,4 +174,15 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
         "recorded counts differ from the senders' counts: {mismatches:?}; plant applied {} commands; per UAV: {per_uav:#?}",
         plant["commands_received"]
     );
+
+    // The official Python reader reads the whole real file, with the same counts.
+    if let Some(report) = common::read_with_python(&out.join("run.mcap")) {
+        let py: BTreeMap<String, u64> =
+            serde_json::from_value(report["counts"].clone()).expect("python counts");
+        assert_eq!(py, counts, "the Python mcap reader's per-topic counts");
+        assert_eq!(
+            report["json_bad"], 0,
+            "JSON messages Python could not parse"
+        );
+    }
 }

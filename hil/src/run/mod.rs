@@ -228,6 +228,14 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
                     // mission cycles in the recording. Any other failure still fails the run.
                     gcs_ok =
                         status.success() || (!gcs::recovers(&scenario) && status.code() == Some(1));
+                    if !gcs_ok {
+                        progress.println(&format!(
+                            "gcs (pid {}) ended: {status}; its log ends:\n{}",
+                            p.pid(),
+                            p.log_tail(8)
+                        ));
+                        notes.push(format!("gcs ended with {status}: run stopped"));
+                    }
                 }
                 Role::Payload(id) => {
                     let msg = format!(
@@ -403,10 +411,7 @@ impl Binaries {
             .parent()
             .context("hil binary has no folder")?
             .to_path_buf();
-        let missing = |name: &str| !dir.join(name).exists();
-        if missing("payload") || missing("gcs") {
-            build_siblings(&dir)?;
-        }
+        build_siblings(&dir)?;
         let found = |name: &str| -> Result<PathBuf> {
             let p = dir.join(name);
             if p.exists() {
@@ -426,13 +431,15 @@ impl Binaries {
     }
 }
 
-/// Builds `payload` and `gcs` with cargo when `hil` runs under cargo (`CARGO` is set).
+/// Builds `payload` and `gcs` with cargo when `hil` runs under cargo (`CARGO` is set), every
+/// time: `cargo run -p hil` rebuilds only `hil`, and a stale payload would fly otherwise. When
+/// they are up to date this costs well under a second.
 fn build_siblings(dir: &Path) -> Result<()> {
     let Some(cargo) = std::env::var_os("CARGO") else {
         return Ok(());
     };
     let release = dir.file_name().is_some_and(|n| n == "release");
-    eprintln!("hil: building the payload and gcs binaries first");
+    eprintln!("hil: building the payload and gcs binaries first (if they changed)");
     let mut command = std::process::Command::new(cargo);
     command.args(["build", "-p", "payload", "-p", "gcs"]);
     if release {

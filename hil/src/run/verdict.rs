@@ -46,6 +46,15 @@ pub fn verdict_from_recording(
     let mut messages: BTreeMap<String, TopicCount> = BTreeMap::new();
     crate::sim::add_recorded_counts(&mut messages, &record::topic_counts(&read.messages));
     add_sender_counts(&mut messages, counters, &mut notes);
+    // The recorder must hold what the senders sent: say so when it does not.
+    for (kind, c) in &messages {
+        if c.sent > c.recorded {
+            notes.push(format!(
+                "{kind}: {} sent but only {} recorded",
+                c.sent, c.recorded
+            ));
+        }
+    }
     for (reason, n) in &a.rejected {
         notes.push(format!(
             "{n} datagram(s) rejected by the recorder: {reason}"
@@ -116,6 +125,39 @@ fn add_sender_counts(
             add("air_delivery", "sent", &v["air"]["reports"]);
         } else if name == "gcs.json" {
             add("gcs_command", "sent", &v["commands_sent"]);
+            for r in v["reports"].as_array().into_iter().flatten() {
+                notes.push(format!(
+                    "GCS at t = {:.1} s: UAV {} {}",
+                    r["t_s"].as_f64().unwrap_or(f64::NAN),
+                    r["id"],
+                    r["what"].as_str().unwrap_or("?")
+                ));
+            }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The GCS's reports of UAVs that ignore a command reach the summary's notes.
+    #[test]
+    fn gcs_reports_become_notes() {
+        let dir = std::env::temp_dir().join(format!("hil-verdict-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let gcs = serde_json::json!({
+            "commands_sent": 3,
+            "reports": [{ "t_s": 41.25, "id": 113, "what": "did not follow the Launch command" }],
+        });
+        fs::write(dir.join("gcs.json"), gcs.to_string()).unwrap();
+        let (mut messages, mut notes) = (BTreeMap::new(), Vec::new());
+        add_sender_counts(&mut messages, &dir, &mut notes);
+        fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(messages["gcs_command"].sent, 3);
+        assert_eq!(
+            notes,
+            ["GCS at t = 41.2 s: UAV 113 did not follow the Launch command"]
+        );
     }
 }

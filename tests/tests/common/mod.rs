@@ -187,6 +187,9 @@ pub fn run_hil_watching(
     let se = File::create(&stderr_path).expect("stderr file");
     let child = Command::new(&b.hil)
         .args(args)
+        // Under cargo, `hil run` rebuilds its sibling binaries first; these tests already
+        // have them (and must not wait for the build directory lock of `cargo test`).
+        .env_remove("CARGO")
         .stdin(Stdio::null())
         .stdout(so)
         .stderr(se)
@@ -429,4 +432,34 @@ pub fn downlink_of(procs: &serde_json::Value) -> std::net::SocketAddrV4 {
         .as_str()
         .and_then(|s| s.parse().ok())
         .expect("downlink in processes.json")
+}
+
+/// Reads `mcap` with the official Python reader (`crates/record/tests/read_with_python.py`):
+/// its JSON report, or `None` (with a notice) when python3 or its `mcap` module is missing.
+/// Under CI (`CI` set; `.ci/run` installs the module) a missing reader fails the test.
+pub fn read_with_python(mcap: &Path) -> Option<serde_json::Value> {
+    let script = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../crates/record/tests/read_with_python.py"
+    );
+    let out = Command::new("python3").arg(script).arg(mcap).output();
+    match out {
+        Ok(o) if o.status.success() => {
+            Some(serde_json::from_slice(&o.stdout).expect("the Python reader's JSON report"))
+        }
+        Ok(o) if o.status.code() != Some(3) => panic!(
+            "the Python mcap reader failed on {}: {}",
+            mcap.display(),
+            String::from_utf8_lossy(&o.stderr)
+        ),
+        _ if std::env::var_os("CI").is_some() => {
+            panic!("CI is set but python3 with the `mcap` module is not found (pip install mcap)")
+        }
+        _ => {
+            eprintln!(
+                "SKIPPED the Python reader: python3 with `mcap` not found (pip install mcap)"
+            );
+            None
+        }
+    }
 }
