@@ -74,11 +74,16 @@ fn interval(c: &mut Criterion) {
         .sample_size(20)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3));
-    for (label, cap) in [("all_entries", usize::MAX), ("20_entries", 20)] {
+    // What the payload sends: as many entries as fit in the default datagram budget.
+    let fit = proto::heartbeat_entries_for_budget(proto::DEFAULT_HEARTBEAT_BUDGET);
+    for (label, cap) in [
+        ("all_entries".to_string(), usize::MAX),
+        (format!("{fit}_entries"), fit),
+    ] {
         for n in [8usize, 64, 500] {
             let (fusion, inbound) = steady_state(n, cap);
             let max_entries = cap.min(n);
-            group.bench_with_input(BenchmarkId::new(label, n), &n, |b, _| {
+            group.bench_with_input(BenchmarkId::new(&label, n), &n, |b, _| {
                 b.iter_batched(
                     || fusion.clone(),
                     |mut f| {

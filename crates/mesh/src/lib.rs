@@ -29,7 +29,10 @@
 //! - **Large swarms.** [`Fusion::heartbeat`] takes a maximum number of entries. When the others
 //!   do not all fit, half of the slots rotate through all ids (each goes out within
 //!   `ceil(others / rotating slots)` heartbeats, so fusion still converges with bounded
-//!   staleness), the other half carry the freshest entries nearest to the own position.
+//!   staleness), the other half carry the freshest entries nearest to the own position. Entries
+//!   are at least h − 1 intervals old h hops away, so they travel at most
+//!   `max_age_s / interval_s + 1` hops: with the payload's 3 s at 1 Hz a large range-limited
+//!   swarm keeps a neighbourhood of a few hops, not everyone (`tests/large_swarm.rs` shows it).
 //!
 //! ```
 //! use mesh::{Fusion, FusionConfig};

@@ -2,9 +2,10 @@
 //!
 //! Half of the free slots (rounded up) rotate through all known ids in id order, continuing after
 //! the last id sent: every entry goes out at least once every `ceil(others / rotating)` heartbeats,
-//! which is what bounds the staleness of far UAVs and makes fusion converge in any swarm size. The
-//! other slots take the freshest entries (by whole heartbeat intervals of age), nearest to the own
-//! position first: the neighbours the avoidance of the receivers needs most.
+//! which is what bounds the staleness of far UAVs, as far as the maximum age lets entries travel
+//! (see the crate docs). The other slots take the freshest entries (by whole heartbeat intervals
+//! of age), nearest to the own position first: the neighbours the avoidance of the receivers
+//! needs most.
 
 use proto::uav_to_uav::Entry;
 

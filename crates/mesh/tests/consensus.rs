@@ -168,9 +168,14 @@ fn converges_with_thirty_percent_loss() {
 /// relay brings it back; when it speaks again it is known again.
 #[test]
 fn silent_uav_ages_and_is_dropped() {
-    let max_age = 5.0;
-    for (name, g, d) in graphs().into_iter().filter(|(_, _, d)| *d <= 5) {
-        let k = 4; // id 25600
+    // At 1 Hz an entry crosses the line's 7 hops in 6 s: a smaller maximum age would drop it
+    // before the far end hears it, and the ends would never know each other. 7 s leaves one spare.
+    let max_age = 7.0;
+    for (name, g, d) in graphs() {
+        assert!((d - 1) as f64 <= max_age, "{name}: diameter {d}");
+        // Id 107: an end of the line and a leaf of the tree, so its silence splits no graph and
+        // the others must keep knowing each other.
+        let k = 7;
         let mut swarm = Swarm::new(&HIL_IDS, g, config(max_age), 64);
         let mut air = Air::perfect();
         swarm.run(d + 2, &mut air);

@@ -43,6 +43,9 @@ fn bench(c: &mut Criterion) {
     let bytes = Signer::new(100, Some(key.clone()))
         .seal(1_000_000, &msg)
         .unwrap();
+    // The size BENCHMARKS.md quotes; fixed-int encoding makes it independent of the values.
+    assert_eq!(bytes.len(), proto::heartbeat_datagram_len(8));
+    eprintln!("heartbeat8: {} bytes signed", bytes.len());
     c.bench_function("heartbeat8/verify+decode", |b| {
         // A fresh verifier per datagram (setup is not timed), otherwise the second is a replay.
         b.iter_batched(

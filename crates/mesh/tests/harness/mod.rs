@@ -14,6 +14,10 @@ use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+pub mod wire;
+
+use wire::Wire;
+
 /// The ids of the paper's HIL swarm (§5): arbitrary, not indices.
 pub const HIL_IDS: [u32; 8] = [113, 112, 110, 111, 25600, 102, 103, 107];
 
@@ -162,6 +166,8 @@ pub struct Swarm {
     pub frozen: Vec<bool>,
     /// Rounds stepped so far.
     pub round: u64,
+    /// When set, every heartbeat is sealed and opened on its way (see [`Swarm::over_the_wire`]).
+    pub wire: Option<Wire>,
 }
 
 impl Swarm {
@@ -181,7 +187,16 @@ impl Swarm {
             silent: vec![false; n],
             frozen: vec![false; n],
             round: 0,
+            wire: None,
         }
+    }
+
+    /// Heartbeats as the payload sends them: as many entries as fit in a signed datagram of
+    /// `budget` bytes, sealed and opened on their way.
+    pub fn over_the_wire(mut self, budget: usize) -> Self {
+        self.max_entries = proto::heartbeat_entries_for_budget(budget);
+        self.wire = Some(Wire::new(&self.ids, budget));
+        self
     }
 
     /// Steps one round (see the module docs).
@@ -196,7 +211,11 @@ impl Swarm {
             if !self.frozen[i] {
                 self.fusions[i].update_own(entry(self.ids[i], t, self.positions[i]));
             }
-            heartbeats[i] = Some(self.fusions[i].heartbeat(self.max_entries));
+            let hb = self.fusions[i].heartbeat(self.max_entries);
+            heartbeats[i] = Some(match &mut self.wire {
+                Some(wire) => wire.carry(i, t, hb),
+                None => hb,
+            });
         }
         let mut deliveries: Vec<(usize, usize)> = Vec::new();
         for (from, hb) in heartbeats.iter().enumerate() {
