@@ -376,7 +376,13 @@ impl Timeline {
     /// it also tells the UAVs the GCS is alive).
     fn send_current(&mut self) {
         match &self.current {
-            Current::None => {}
+            // Waiting between phases (e.g. for the patrol cycles): say the GCS is alive, so
+            // only a lost ground link makes a UAV report it silent.
+            Current::None => self.outbox.push_back(GcsCommand {
+                target: Target::All,
+                command_seq: 0,
+                command: Command::KeepAlive,
+            }),
             Current::Missions(per_uav) => {
                 for (seq, m) in per_uav {
                     let acked = self

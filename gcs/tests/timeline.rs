@@ -38,9 +38,11 @@ fn timeline(ids: &[u32]) -> Timeline {
     Timeline::new(config(), missions, 0.0)
 }
 
+/// The commands sent, without the keep-alives between phases.
 fn sent(t: &mut Timeline) -> Vec<(Target, Command)> {
     std::iter::from_fn(|| t.poll_transmit())
         .map(|c| (c.target, c.command))
+        .filter(|(_, c)| *c != Command::KeepAlive)
         .collect()
 }
 
@@ -162,4 +164,33 @@ fn a_uav_that_is_heard_but_never_launches_is_reported_once() {
         }
     ));
     assert_eq!(t.phase(), Phase::Launch, "the swarm waits for it");
+}
+
+/// Between phases the GCS says it is alive once per `retry_s`, to all, and nothing else.
+#[test]
+fn the_gcs_keeps_the_link_alive_while_it_waits() {
+    let ids = [113, 102];
+    let mut t = timeline(&ids);
+    for id in ids {
+        t.handle_status(1.0, id, &status(UavMode::Ground, 3, false, 0));
+    }
+    t.handle_timeout(1.0);
+    // Missions acknowledged: waiting for `launch_at_s` (5 s).
+    let _ = std::iter::from_fn(|| t.poll_transmit()).count();
+    let mut keepalives = 0;
+    for k in 1..=6 {
+        t.handle_timeout(1.0 + 0.5 * f64::from(k));
+        for c in std::iter::from_fn(|| t.poll_transmit()) {
+            assert_eq!(
+                (c.target, c.command),
+                (Target::All, Command::KeepAlive),
+                "only keep-alives while waiting"
+            );
+            keepalives += 1;
+        }
+    }
+    assert!(
+        (2..=4).contains(&keepalives),
+        "{keepalives} keep-alives in 3 s at one per second"
+    );
 }

@@ -39,7 +39,11 @@ pub fn analyze(messages: &[RecordedMessage], scenario: &scenario::Scenario) -> A
     let p = &scenario.params;
     let obstacles = crate::models::obstacles(scenario).ok();
     let mut a = Analysis {
-        separation: SeparationTracker::new(p.safe_distance_m, p.max_height_diff_m, 0.2),
+        separation: SeparationTracker::new(
+            p.safe_distance_m,
+            p.max_height_diff_m,
+            crate::GROUND_HEIGHT_M,
+        ),
         tracks: BTreeMap::new(),
         last_position: BTreeMap::new(),
         path_length_m: BTreeMap::new(),

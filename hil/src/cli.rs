@@ -71,6 +71,16 @@ enum ScenarioCommand {
 
 /// Entry point of the binary.
 pub fn main() -> ExitCode {
+    // Like other Unix tools, end quietly when the reader of stdout goes away (`hil sim … |
+    // head`): Rust ignores SIGPIPE, and `println!` then panics on the broken pipe.
+    // SAFETY: called first in main, before any thread exists; SIG_DFL installs no handler.
+    #[allow(unsafe_code)]
+    unsafe {
+        let _ = nix::sys::signal::signal(
+            nix::sys::signal::Signal::SIGPIPE,
+            nix::sys::signal::SigHandler::SigDfl,
+        );
+    }
     let cli = Cli::parse();
     init_logging();
     match run(cli) {

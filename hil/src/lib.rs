@@ -26,6 +26,8 @@ use anyhow::{Context, Result, bail};
 
 /// A UAV counts as landed at its launch point within this horizontal distance (m).
 pub const LANDING_TOLERANCE_M: f64 = 10.0;
+/// A UAV at most this high is on the ground (m), as the payload's `ground_height_m`.
+pub const GROUND_HEIGHT_M: f64 = 0.2;
 
 /// A scenario by built-in name, or from a TOML file.
 pub fn load_scenario(name_or_path: &str) -> Result<scenario::Scenario> {

@@ -101,3 +101,12 @@ pub fn drop_reason(r: world::DropReason) -> proto::air_to_recorder::DropReason {
         world::DropReason::ReceiverOutage => W::ReceiverOutage,
     }
 }
+
+/// The payload's policy for a silent GCS, as the scenario names it.
+pub fn gcs_silence(p: scenario::GcsSilencePolicy) -> payload::GcsSilencePolicy {
+    match p {
+        scenario::GcsSilencePolicy::Continue => payload::GcsSilencePolicy::Continue,
+        scenario::GcsSilencePolicy::Hold => payload::GcsSilencePolicy::Hold,
+        scenario::GcsSilencePolicy::Recover => payload::GcsSilencePolicy::Recover,
+    }
+}

@@ -29,16 +29,17 @@ pub struct UavResult {
 impl UavResult {
     /// The result of scenario UAV `u` that ended at `position` in `mode` (`None`: never heard)
     /// after `cycles_done` mission cycles and `path_length_m` of flight. Landed means: in mode
-    /// Landed, on the ground, within [`crate::LANDING_TOLERANCE_M`] of its launch point.
+    /// Landed, on the ground (height at most `ground_m`: more than 0.2 m when `position` is a
+    /// noisy GPS fix), within [`crate::LANDING_TOLERANCE_M`] of its launch point.
     pub fn new(
         u: &scenario::Uav,
         mode: Option<UavMode>,
         position: [f64; 3],
-        cycles_done: u32,
-        path_length_m: f64,
+        ground_m: f64,
+        (cycles_done, path_length_m): (u32, f64),
     ) -> Self {
         let from_launch = (position[0] - u.start[0]).hypot(position[1] - u.start[1]);
-        let on_ground = position[2] <= 0.2;
+        let on_ground = position[2] <= ground_m;
         Self {
             id: u.id,
             final_mode: mode.map_or("never heard".into(), |m| format!("{m:?}")),

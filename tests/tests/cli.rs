@@ -388,3 +388,66 @@ fn keygen_writes_a_private_key_and_never_overwrites() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--speed 0` (or negative) would stop sim time or divide by zero: every process refuses it.
+#[test]
+fn every_process_refuses_a_speed_that_is_not_positive() {
+    let b = common::bins();
+    let dir = common::out_dir("speed-0");
+    let out = dir.display().to_string();
+    let layout = net::RunLayout::local(common::free_base_port());
+    let (air, down, up) = (
+        layout.air.to_string(),
+        layout.downlink.to_string(),
+        layout.uplink.to_string(),
+    );
+    let radio = format!("air://{air}");
+    for speed in ["0", "-2"] {
+        // `--speed=-2`: after a separate `--speed`, clap would read "-2" as a flag.
+        let speed_arg = format!("--speed={speed}");
+        let s = speed_arg.as_str();
+        let cases: Vec<(&str, &std::path::Path, Vec<&str>)> = vec![
+            ("hil run", &b.hil, vec!["run", s, "--out", &out]),
+            (
+                "hil sim",
+                &b.hil,
+                vec!["sim", "paper-case4", s, "--out", &out],
+            ),
+            (
+                "hil plant",
+                &b.hil,
+                vec![
+                    "plant",
+                    "paper-case4",
+                    "--namespace",
+                    "speed0",
+                    "--air",
+                    &air,
+                    "--no-key",
+                    s,
+                ],
+            ),
+            (
+                "payload",
+                &b.payload,
+                vec![
+                    "--id",
+                    "1",
+                    "--radio",
+                    &radio,
+                    "--downlink",
+                    &down,
+                    "--uplink",
+                    &up,
+                    "--no-key",
+                    s,
+                ],
+            ),
+        ];
+        for (what, bin, args) in cases {
+            let t = assert_clean_failure(&run(bin, &args), &format!("{what} {s}"));
+            assert!(t.contains("--speed"), "{what} {s}: {t}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

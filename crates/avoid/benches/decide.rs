@@ -14,6 +14,8 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 /// Neighbours on a spiral around the own UAV (25–73 m away), each flying a different way, so
 /// that several cones overlap the desired velocity.
 fn neighbours(n: usize) -> Vec<Neighbour> {
+    // Half the default safe distance each: the paper's 15 m between two UAVs.
+    let radius_m = Params::default().safe_distance_m / 2.0;
     (0..n)
         .map(|k| {
             let a = k as f64 * 2.399_963;
@@ -26,6 +28,7 @@ fn neighbours(n: usize) -> Vec<Neighbour> {
                 velocity: vel.extend(0.0),
                 priority: 1 + (k % 3) as u8,
                 age_s: 0.3,
+                radius_m,
             }
         })
         .collect()
@@ -84,6 +87,7 @@ fn bench(c: &mut Criterion) {
         position: DVec3::new(0.0, 0.0, 60.0),
         velocity: DVec3::new(4.0, 1.0, 0.0),
         priority: 2,
+        radius_m: params.safe_distance_m / 2.0,
     };
     let desired = DVec3::new(5.0, 0.0, 0.0);
     let mut group = c.benchmark_group("decide");

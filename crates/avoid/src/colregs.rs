@@ -2,6 +2,8 @@
 //! The rule itself is described in the crate docs ("Pass on the right").
 
 use glam::DVec2;
+
+use crate::cone::EPS;
 use serde::{Deserialize, Serialize};
 
 /// Where the chosen velocity lies relative to a neighbour's cone (Figure 7).
@@ -22,12 +24,14 @@ pub enum Side {
 }
 
 /// Classifies `w = v - apex` against the cone around `axis` with edges `right`, `left`.
+/// Uses the boundary tolerance of `Shape::forbids`, so that a velocity computed exactly on a
+/// tangent (an admissible candidate) is reported on that side, not `Inside`.
 pub(crate) fn classify(w: DVec2, axis: DVec2, right: DVec2, left: DVec2) -> Side {
-    if w.dot(axis) <= 0.0 {
+    if w.dot(axis) <= EPS {
         Side::Behind
-    } else if right.perp_dot(w) <= 0.0 {
+    } else if right.perp_dot(w) <= EPS {
         Side::Right
-    } else if w.perp_dot(left) <= 0.0 {
+    } else if w.perp_dot(left) <= EPS {
         Side::Left
     } else {
         Side::Inside

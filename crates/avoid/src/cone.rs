@@ -65,7 +65,7 @@ pub(crate) struct Ctx<'a> {
 }
 
 /// Tolerance that lets points computed exactly on a boundary count as outside.
-const EPS: f64 = 1e-9;
+pub(crate) const EPS: f64 = 1e-9;
 
 #[inline]
 fn in_cone(w: DVec2, right: DVec2, left: DVec2) -> bool {

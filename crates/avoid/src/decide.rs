@@ -6,7 +6,9 @@ use crate::candidates::{Cand, Reach, phase1, phase2};
 use crate::colregs::{Side, classify};
 use crate::cone::{Ctx, Shape};
 use crate::decision::{Constraint, Decision, DecisionMode, Fallback, Source};
-use crate::gather::{Active, Agent, Neighbour, gather_neighbours, gather_obstacles, phys_time};
+use crate::gather::{
+    Active, Agent, Neighbour, gather_neighbours, gather_obstacles, phys_time, valid_radius,
+};
 use crate::obstacles::Obstacles;
 use crate::params::Params;
 
@@ -77,7 +79,7 @@ pub fn decide_with(
         obstacles_in_range: 0,
         variant: rp.variant,
     };
-    if !own.position.is_finite() {
+    if !own.position.is_finite() || !valid_radius(own.radius_m) {
         decision.mode = DecisionMode::NoAdmissibleVelocity;
         decision.fallback = Some(Fallback::InvalidOwnState);
         decision.chosen = DVec3::ZERO;
@@ -164,6 +166,7 @@ pub fn decide_with(
             cands,
             active,
             &ctx,
+            &reach,
             rp.side_rule,
             &mut decision,
             &admissible,
@@ -243,6 +246,7 @@ fn fallback(
     cands: &[Cand],
     active: &[Active],
     ctx: &Ctx<'_>,
+    reach: &Reach,
     side_rule: bool,
     decision: &mut Decision,
     admissible: &impl Fn(DVec2, bool, &[Active]) -> bool,
@@ -259,21 +263,62 @@ fn fallback(
             return Some(b.v);
         }
     }
+    let time = |v: DVec2| {
+        active
+            .iter()
+            .map(|a| phys_time(a, v, ctx))
+            .fold(f64::INFINITY, f64::min)
+    };
     let mut best_t = f64::NEG_INFINITY;
     for c in cands {
-        let t = active
-            .iter()
-            .map(|a| phys_time(a, c.v, ctx))
-            .fold(f64::INFINITY, f64::min);
+        let t = time(c.v);
         if t > best_t || (t == best_t && best.is_none_or(|b| c.cost < b.cost)) {
             best_t = t;
             best = Some(*c);
         }
     }
+    let mut best_v = best.map(|b| b.v);
+    if let Some(v) = best_v
+        && best_t.is_finite()
+    {
+        let (v, t) = longest_time_near(v, best_t, reach, time);
+        (best_v, best_t) = (Some(v), t);
+    }
     decision.fallback = Some(Fallback::LongestTimeToCollision {
         time_to_collision_s: best_t.is_finite().then_some(best_t),
     });
-    best.map(|b| b.v)
+    best_v
+}
+
+/// The candidates are sparse (cone edges, a ring of 16 directions), so the best of them can fall
+/// well short of the longest time to collision (8 % in `tests/fallbacks.rs`): a compass search
+/// over the reachable set, started at the best candidate, climbs to a local maximum (steps down
+/// to 1 cm/s).
+fn longest_time_near(
+    mut v: DVec2,
+    mut t: f64,
+    reach: &Reach,
+    time: impl Fn(DVec2) -> f64,
+) -> (DVec2, f64) {
+    let mut step = 0.25 * reach.vmax.min(reach.dv);
+    for _ in 0..200 {
+        if step < 1e-2 || !t.is_finite() {
+            break;
+        }
+        let mut moved = false;
+        for k in 0..8 {
+            let dir = DVec2::from_angle(k as f64 * std::f64::consts::FRAC_PI_4);
+            let q = reach.project(v + dir * step);
+            let tq = time(q);
+            if tq > t {
+                (v, t, moved) = (q, tq, true);
+            }
+        }
+        if !moved {
+            step *= 0.5;
+        }
+    }
+    (v, t)
 }
 
 /// Fills `decision.constraints` with the velocity obstacles that shaped the choice.

@@ -35,15 +35,16 @@ pub enum Fallback {
         /// How far (m/s) the command lies beyond the reachable set.
         excess_mps: f64,
     },
-    /// Every candidate enters some cone; the one whose earliest loss of the safe distance
-    /// (assuming everybody keeps its velocity) comes last was taken, the cheaper on ties.
+    /// Every candidate enters some cone; the reachable velocity whose earliest loss of the
+    /// safe distance (assuming everybody keeps its velocity) comes last was taken: the best
+    /// candidate (the cheaper on ties), refined by a local search.
     LongestTimeToCollision {
         /// That earliest time, `None` if the chosen velocity never loses the safe distance
         /// (it only violates a margin or a keep-apart speed).
         time_to_collision_s: Option<f64>,
     },
-    /// The own position or the parameters were unusable (non-finite): the UAV is told to hold
-    /// (zero velocity).
+    /// The own position was not finite, or the own radius not finite or negative: the UAV is
+    /// told to hold (zero velocity). (Unusable parameters are replaced by their defaults.)
     InvalidOwnState,
 }
 
@@ -136,7 +137,7 @@ pub struct Decision {
     pub fallback: Option<Fallback>,
     /// Neighbours that passed the 3-D gate of Step 1.
     pub neighbours_in_range: u32,
-    /// Neighbours dropped for non-finite data or for carrying the own id.
+    /// Neighbours dropped for non-finite data, a negative radius, or carrying the own id.
     pub neighbours_ignored: u32,
     /// Neighbours and obstacles closer than the safe distance (Step 2).
     pub intruders: u32,

@@ -21,6 +21,9 @@ pub struct Agent {
     pub velocity: DVec3,
     /// Priority 1 (low) … 3 (high).
     pub priority: u8,
+    /// `r_A` (m): with a neighbour's `r_B`, the safe distance `r_A + r_B` of the pair (3.3.1).
+    /// Must be finite and not negative, else the decision is the `InvalidOwnState` hold.
+    pub radius_m: f64,
 }
 
 /// A neighbour as last reported in a heartbeat.
@@ -36,6 +39,9 @@ pub struct Neighbour {
     pub priority: u8,
     /// `now - GPS time` of the report (s); the position is extrapolated by `velocity * age_s`.
     pub age_s: f64,
+    /// `r_B` (m), see [`Agent::radius_m`]. A non-finite or negative radius makes the
+    /// neighbour ignored (counted in `Decision::neighbours_ignored`).
+    pub radius_m: f64,
 }
 
 /// One velocity obstacle with what the trace needs about it.
@@ -58,6 +64,11 @@ enum Phys {
     Disc { c: DVec2, r: f64 },
     /// Expanded convex piece.
     Piece(u32),
+}
+
+/// A radius `decide` can use: finite and not negative.
+pub(crate) fn valid_radius(r: f64) -> bool {
+    r.is_finite() && r >= 0.0
 }
 
 /// Share of the avoidance the own UAV takes towards a neighbour (section "Priorities" of the
@@ -85,12 +96,12 @@ pub(crate) fn gather_neighbours(
     active: &mut Vec<Active>,
     decision: &mut Decision,
 ) {
-    let r_plan = rp.safe + rp.margin;
     for nb in neighbours {
         if nb.id == own.id
             || !nb.position.is_finite()
             || !nb.velocity.is_finite()
             || !nb.age_s.is_finite()
+            || !valid_radius(nb.radius_m)
         {
             decision.neighbours_ignored += 1;
             continue;
@@ -122,8 +133,11 @@ pub(crate) fn gather_neighbours(
             priority: nb.priority,
             effort: e,
         };
-        let phys = Phys::Moving { d, vb, r: rp.safe };
-        let (shape, kind) = if dist < rp.safe {
+        // Section 3.3.1: the pair's safe distance r_A + r_B.
+        let safe = own.radius_m + nb.radius_m;
+        let r_plan = safe + rp.margin;
+        let phys = Phys::Moving { d, vb, r: safe };
+        let (shape, kind) = if dist < safe {
             decision.intruders += 1;
             (
                 Shape::KeepApart {

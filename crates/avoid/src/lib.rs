@@ -9,11 +9,15 @@
 //! use avoid::{Agent, DVec3, Neighbour, Obstacles, Params, decide, DecisionMode};
 //!
 //! let params = Params::default().validated().unwrap();
-//! let own = Agent { id: 1, position: DVec3::ZERO, velocity: DVec3::new(5.0, 0.0, 0.0), priority: 1 };
+//! // Radii of 7.5 m each: the paper's 15 m safe distance between the two.
+//! let own = Agent {
+//!     id: 1, position: DVec3::ZERO, velocity: DVec3::new(5.0, 0.0, 0.0), priority: 1,
+//!     radius_m: 7.5,
+//! };
 //! // A neighbour 60 m ahead, flying straight at us.
 //! let other = Neighbour {
 //!     id: 2, position: DVec3::new(60.0, 0.0, 0.0), velocity: DVec3::new(-5.0, 0.0, 0.0),
-//!     priority: 1, age_s: 0.0,
+//!     priority: 1, age_s: 0.0, radius_m: 7.5,
 //! };
 //! let d = decide(&params, &own, DVec3::new(5.0, 0.0, 0.0), &[other], &Obstacles::empty());
 //! assert_ne!(d.mode, DecisionMode::Free);
@@ -30,14 +34,16 @@
 //! 1. **3-D gate** (Step 1, Figure 5): a neighbour, extrapolated by `velocity * age_s`, counts
 //!    when its horizontal distance is at most `max_range_m` (rang1) and its height difference at
 //!    most `max_height_diff_m` (rang2). Everything after this is horizontal; the vertical
-//!    command is the desired `z`, decoupled as in section 3.3.
-//! 2. **Separation** (Step 2): a neighbour closer than the safe distance `r_A + r_B` gives a
+//!    command is the desired `z`, decoupled as in section 3.3. A neighbour with non-finite data
+//!    or a negative radius is ignored and counted (`Decision::neighbours_ignored`).
+//! 2. **Separation** (Step 2): a neighbour closer than the safe distance `r_A + r_B` (the two
+//!    UAVs' `radius_m`; obstacles use `safe_distance_m` instead) gives a
 //!    keep-apart constraint: the relative velocity must point away from it at
 //!    `separation_speed_mps` until the safe distance is restored ([`DecisionMode::Separating`]).
 //!    Between the safe distance and the planning radius (`+ margin_m`) the constraint only
 //!    forbids closing in.
 //! 3. **Moving vehicles** (3.3.1, Figure 6): the collision cone of the two tangents to the
-//!    circle of radius `safe + margin` around `B`, translated by the apex `v_B` (classic VO,
+//!    circle of radius `r_A + r_B + margin` around `B`, translated by the apex `v_B` (classic VO,
 //!    [`Variant::Vo`], the paper's choice) or `(v_A + v_B)/2` (reciprocal, [`Variant::Rvo`]).
 //!    The **pass-on-the-right** rule (Figures 7 and 8) restricts the candidates to S2 and S3;
 //!    see "Pass on the right" below.
@@ -54,7 +60,8 @@
 //! 5. **Reachable avoidance velocities**: candidates lie in the speed disc `|v| <= V_M` and in
 //!    the disc of velocities reachable before the next command, `|v - v_A| <= a_max T`.
 //!    Theorem 2's braking distance ([`braking_safe_distance`]) and Remark 3's safe distance
-//!    ([`remark3_safe_distance`]) are given as helpers for choosing `safe_distance_m`.
+//!    ([`remark3_safe_distance`]) are given as helpers for choosing the radii and
+//!    `safe_distance_m`.
 //! 6. **Choice** (Steps 5–6): the admissible candidate with the least deviation
 //!    `|v - v_desired|`. The candidates are the exact points that matter: the desired velocity
 //!    projected on every cone's boundary rays (clipped to the reachable set), so the chosen
@@ -66,9 +73,11 @@
 //!    period's acceleration: the admissible velocity nearest to the reachable set is commanded
 //!    (safety before the acceleration limit); (b) every S2/S3 candidate is forbidden: the side
 //!    rule is relaxed (cheapest candidate outside every cone); (c) every candidate is inside
-//!    some cone: the candidate whose earliest loss of the safe distance (everybody keeping its
-//!    velocity) comes last is flown. Never a panic, never NaN; non-finite inputs are replaced
-//!    (neighbours dropped and counted, an unusable own position gives a hold command).
+//!    some cone: the reachable velocity whose earliest loss of the safe distance (everybody
+//!    keeping its velocity) comes last is flown, found by a compass search started at the best
+//!    candidate. Never a panic, never NaN; non-finite inputs are replaced (neighbours dropped
+//!    and counted, an unusable own position or radius gives a hold command,
+//!    [`Fallback::InvalidOwnState`]).
 //!
 //! With an acceleration limit the choice is made in two stages: the goal is the cheapest
 //! admissible velocity in the whole speed disc, and the command is the admissible velocity

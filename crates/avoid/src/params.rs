@@ -21,8 +21,10 @@ pub enum Variant {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Params {
-    /// `r_A + r_B`: the separation that must never be lost (15 m in the paper). Also the safe
-    /// width `R` by which static obstacles are expanded (Figure 11).
+    /// The safe width `R` by which static obstacles are expanded (Figure 11; 15 m in the
+    /// paper, the same as its UAV-to-UAV safe distance). Between two UAVs the safe distance is
+    /// `r_A + r_B` from their radii ([`crate::Agent::radius_m`], [`crate::Neighbour::radius_m`]);
+    /// half of this value each gives the paper's setting.
     pub safe_distance_m: f64,
     /// Planning margin added to the safe distance inside every cone and to `R` for obstacles, so
     /// that discretisation (a command holds for one period) and extrapolation errors do not eat
@@ -172,7 +174,6 @@ impl Params {
         let period = pos(self.command_period_s, d.command_period_s, false);
         let range = pos(self.max_range_m, d.max_range_m, false);
         Resolved {
-            safe: pos(self.safe_distance_m, d.safe_distance_m, false),
             margin: nonneg(self.margin_m, d.margin_m),
             vmax,
             dv: accel * period,
@@ -190,7 +191,6 @@ impl Params {
 /// Sanitised parameters used inside one decision.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Resolved {
-    pub safe: f64,
     pub margin: f64,
     pub vmax: f64,
     /// Largest velocity change in one command period (may be infinite).

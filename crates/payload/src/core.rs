@@ -24,6 +24,8 @@ const DEFAULT_CRUISE_ALTITUDE_M: f64 = 60.0;
 const DEFAULT_CLIMB_RATE_MPS: f64 = 2.0;
 const DEFAULT_HEARTBEAT_MAX_AGE_S: f64 = 3.0;
 const DEFAULT_GCS_SILENCE_S: f64 = 30.0;
+/// State samples averaged to decide touchdown: 1 s at the paper's 10 Hz sampling.
+const LANDING_WINDOW: usize = 10;
 /// Landing aims a little below ground so the plant's ground clamp ends the descent briskly.
 const TOUCHDOWN_TARGET_Z: f64 = -0.5;
 
@@ -56,6 +58,8 @@ pub struct Payload {
     last_command_seq: Option<u32>,
     duplicate_id_seen: bool,
     last_decision_mode: Option<avoid::DecisionMode>,
+    /// Heights of the last samples while landing (see `settled_on_ground`).
+    ground_window: VecDeque<f64>,
     counters: PayloadCounters,
     transmits: VecDeque<Transmit>,
     events: VecDeque<Event>,
@@ -92,6 +96,7 @@ impl Payload {
             last_command_seq: None,
             duplicate_id_seen: false,
             last_decision_mode: None,
+            ground_window: VecDeque::with_capacity(LANDING_WINDOW),
             counters: PayloadCounters::default(),
             transmits: VecDeque::new(),
             events: VecDeque::new(),
@@ -142,6 +147,9 @@ impl Payload {
             self.set_mode(now_s, back);
         }
         self.progress(now_s);
+        // Samples keep coming while the GCS is silent: the driver's timeouts alone would see
+        // the silence only by chance.
+        self.check_gcs(now_s);
         self.tick(now_s);
     }
 
@@ -167,9 +175,12 @@ impl Payload {
         if !addressed {
             return;
         }
-        self.counters.commands_received += 1;
         self.last_gcs_s = Some(now_s);
         self.gcs_silent = false;
+        if matches!(command.command, Command::KeepAlive) {
+            return;
+        }
+        self.counters.commands_received += 1;
         // The GCS repeats a command until it sees it took effect: a repeat of an applied
         // command is a no-op; one that could not be applied (e.g. in failsafe) is tried again.
         if self.last_command_seq == Some(command.command_seq) {
@@ -247,7 +258,21 @@ impl Payload {
         (self.position().z - self.cruise_altitude()).abs() <= self.config.altitude_tolerance_m
     }
 
+    /// Landed once the mean height of the last [`LANDING_WINDOW`] samples is on the ground: a
+    /// single low sample of a noisy GPS must not end the descent in mid-air.
+    fn settled_on_ground(&mut self, z: f64) -> bool {
+        self.ground_window.push_back(z);
+        if self.ground_window.len() > LANDING_WINDOW {
+            self.ground_window.pop_front();
+        }
+        let mean = self.ground_window.iter().sum::<f64>() / self.ground_window.len() as f64;
+        self.ground_window.len() == LANDING_WINDOW && mean <= self.config.ground_height_m
+    }
+
     fn set_mode(&mut self, t_s: f64, to: UavMode) {
+        if to == UavMode::Land {
+            self.ground_window.clear();
+        }
         if to != self.mode {
             self.events.push_back(Event::ModeChanged {
                 t_s,
@@ -353,6 +378,8 @@ impl Payload {
                 }
                 _ => ignore(self, "resume: not holding"),
             },
+            // Handled in `handle_gcs`: it only says the GCS is alive.
+            Command::KeepAlive => true,
         }
     }
 
@@ -360,6 +387,7 @@ impl Payload {
     fn progress(&mut self, now_s: f64) {
         let position = self.position();
         let radius = self.config.arrival_radius_m;
+        let settled = self.mode == UavMode::Land && self.settled_on_ground(position.z);
         match self.mode {
             UavMode::Mission => {
                 let Some(mission) = self.mission.as_mut() else {
@@ -377,7 +405,7 @@ impl Payload {
                     self.set_mode(now_s, UavMode::Land);
                 }
             }
-            UavMode::Land if position.z <= self.config.ground_height_m => {
+            UavMode::Land if settled => {
                 self.set_mode(now_s, UavMode::Landed);
             }
             _ => {}
@@ -470,11 +498,14 @@ impl Payload {
         if !self.airborne() {
             return desired;
         }
+        // Half the mission's safe distance each: the pair keeps `safe_distance_m` (r_A + r_B).
+        let radius_m = self.avoid_params().safe_distance_m / 2.0;
         let own = avoid::Agent {
             id: self.config.id,
             position,
             velocity,
             priority: self.priority(),
+            radius_m,
         };
         let neighbours: Vec<avoid::Neighbour> = self
             .fusion
@@ -485,6 +516,7 @@ impl Payload {
                 velocity: DVec3::from(e.velocity),
                 priority: e.priority,
                 age_s,
+                radius_m,
             })
             .collect();
         let obstacles = self

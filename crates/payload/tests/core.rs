@@ -1,6 +1,6 @@
 //! The payload core through its public API, driven by a tiny kinematic plant in the test.
 
-use payload::{Event, Payload, PayloadConfig, Transmit};
+use payload::{Event, GcsSilencePolicy, Payload, PayloadConfig, Transmit};
 use proto::gcs_to_uav::{AvoidanceParams, Command, GcsCommand, MissionParams, RouteMode, Target};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
@@ -59,8 +59,12 @@ struct Bench {
 
 impl Bench {
     fn new() -> Self {
+        Self::with(PayloadConfig::new(ID))
+    }
+
+    fn with(config: PayloadConfig) -> Self {
         Self {
-            uav: Payload::new(PayloadConfig::new(ID)).unwrap(),
+            uav: Payload::new(config).unwrap(),
             t: 0.0,
             position: [0.0; 3],
             velocity: [0.0; 3],
@@ -337,4 +341,105 @@ fn decisions_are_made_only_in_the_air() {
     b.gcs(2, Command::Launch);
     b.run_until(5.0, |b| b.t > 5.0);
     assert!(b.events.iter().any(|e| matches!(e, Event::Decision { .. })));
+}
+
+/// The mission's `gcs_silence_s` (30 s) passes with no command while patrolling: each policy
+/// does what it says, and the default carries on.
+#[test]
+fn a_silent_gcs_is_met_with_the_configured_policy() {
+    for (policy, want) in [
+        (GcsSilencePolicy::Continue, UavMode::Mission),
+        (GcsSilencePolicy::Hold, UavMode::Hold),
+        (GcsSilencePolicy::Recover, UavMode::Recover),
+    ] {
+        let mut config = PayloadConfig::new(ID);
+        config.gcs_silence = policy;
+        let mut b = Bench::with(config);
+        b.step();
+        b.gcs(
+            1,
+            Command::Params(mission(vec![[300.0, 0.0], [600.0, 0.0]], RouteMode::Patrol)),
+        );
+        b.gcs(2, Command::Launch);
+        b.run_until(30.0, |b| b.uav.status().at_altitude);
+        b.gcs(3, Command::StartMission);
+        let silent_from = b.t;
+        b.run_until(29.0, |b| b.t > silent_from + 28.0);
+        assert_eq!(
+            b.uav.mode(),
+            UavMode::Mission,
+            "{policy:?}: before the limit"
+        );
+        b.run_until(5.0, |b| b.t > silent_from + 31.0);
+        assert_eq!(b.uav.mode(), want, "{policy:?}: after 31 s of silence");
+        assert!(
+            b.events
+                .iter()
+                .any(|e| matches!(e, Event::GcsSilent { .. })),
+            "{policy:?}: the silence is reported"
+        );
+    }
+}
+
+/// The board-side arrival radius decides when a waypoint counts as reached.
+#[test]
+fn the_arrival_radius_is_the_configured_one() {
+    let reached_at = |radius: f64| {
+        let mut config = PayloadConfig::new(ID);
+        config.arrival_radius_m = radius;
+        let mut b = Bench::with(config);
+        b.step();
+        b.gcs(
+            1,
+            Command::Params(mission(vec![[100.0, 0.0]], RouteMode::Goto)),
+        );
+        b.gcs(2, Command::Launch);
+        b.run_until(30.0, |b| b.uav.status().at_altitude);
+        b.gcs(3, Command::StartMission);
+        b.run_until(60.0, |b| b.uav.status().patrol_cycles_done >= 1);
+        b.position[0]
+    };
+    let (near, far) = (reached_at(2.0), reached_at(30.0));
+    assert!(near > 97.0, "2 m radius: reached at x = {near:.1}");
+    assert!(
+        (69.0..=71.5).contains(&far),
+        "30 m radius: reached at x = {far:.1}"
+    );
+}
+
+/// The GCS's keep-alives between phases keep it heard; they are not commands.
+#[test]
+fn keep_alives_keep_the_gcs_heard_and_change_nothing() {
+    let mut config = PayloadConfig::new(ID);
+    config.gcs_silence = GcsSilencePolicy::Hold;
+    let mut b = Bench::with(config);
+    b.step();
+    b.gcs(
+        1,
+        Command::Params(mission(vec![[300.0, 0.0], [600.0, 0.0]], RouteMode::Patrol)),
+    );
+    b.gcs(2, Command::Launch);
+    b.run_until(30.0, |b| b.uav.status().at_altitude);
+    b.gcs(3, Command::StartMission);
+    let commands = b.uav.counters().commands_received;
+    // 90 s with a keep-alive every 10 s (100 steps of T).
+    for step in 0..900 {
+        if step % 100 == 0 {
+            b.gcs(0, Command::KeepAlive);
+        }
+        b.step();
+    }
+    assert_eq!(b.uav.mode(), UavMode::Mission);
+    assert!(
+        !b.events
+            .iter()
+            .any(|e| matches!(e, Event::GcsSilent { .. })),
+        "silence reported despite keep-alives"
+    );
+    assert_eq!(b.uav.counters().commands_received, commands);
+    assert_eq!(
+        b.uav.status().last_command_seq,
+        3,
+        "a keep-alive is not a command"
+    );
 }

@@ -54,6 +54,9 @@ pub enum Command {
     Hold,
     /// Resume what was interrupted by `Hold`.
     Resume,
+    /// Nothing to do: the GCS is alive. Sent while it waits between phases, so that only a
+    /// lost ground link makes a UAV report the GCS silent. Its seq is not a command's.
+    KeepAlive,
 }
 
 /// How a route is flown.

@@ -33,7 +33,7 @@ mod validate;
 pub use builtin::{DEFAULT_SCENARIO, builtin, builtin_names, builtin_source};
 pub use error::{ErrorKind, LoadError, ScenarioError, ScenarioErrors};
 pub use model::{
-    Fault, GcsTimeline, Land, Network, Obstacle, Params, PlantOptions, RouteMode, Scenario,
-    StartMission, Topology, Uav, Variant,
+    Fault, GcsSilencePolicy, GcsTimeline, Land, Network, Obstacle, Params, PlantOptions, RouteMode,
+    Scenario, StartMission, Topology, Uav, Variant,
 };
 pub use parse::{load, parse};

@@ -69,9 +69,13 @@ pub struct Params {
     pub command_hz: f64,
     /// Heartbeat entries older than this are dropped, seconds.
     pub heartbeat_max_age_s: f64,
-    /// A payload that hears no GCS for this long takes its failsafe, seconds.
+    /// A payload that hears no GCS for this long reports it and applies
+    /// `gcs_silence_policy`, seconds.
     pub gcs_silence_s: f64,
-    /// A waypoint is reached within this horizontal distance, metres.
+    /// What a payload does when the GCS is silent (board-side: `payload --gcs-silence`).
+    pub gcs_silence_policy: GcsSilencePolicy,
+    /// A waypoint is reached within this horizontal distance, metres (board-side:
+    /// `payload --arrival-radius-m`).
     pub arrival_radius_m: f64,
 }
 
@@ -94,7 +98,33 @@ impl Default for Params {
             command_hz: 4.0,
             heartbeat_max_age_s: 3.0,
             gcs_silence_s: 30.0,
+            gcs_silence_policy: GcsSilencePolicy::Continue,
             arrival_radius_m: 5.0,
+        }
+    }
+}
+
+/// What a payload does when the GCS has been silent for `gcs_silence_s` while it flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GcsSilencePolicy {
+    /// Keep flying the mission: it is on board, and a whole swarm stopping at once in a
+    /// crossing is a worse place to be than one flying its routes.
+    #[default]
+    Continue,
+    /// Hold position until the GCS is heard again.
+    Hold,
+    /// Return to the launch point and land.
+    Recover,
+}
+
+impl GcsSilencePolicy {
+    /// The name used in scenario files and by `payload --gcs-silence`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Continue => "continue",
+            Self::Hold => "hold",
+            Self::Recover => "recover",
         }
     }
 }

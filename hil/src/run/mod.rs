@@ -181,6 +181,11 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
             layout.recorder.to_string(),
             "--speed".into(),
             speed.clone(),
+            // Board-side settings that the scenario gives for the payloads it starts.
+            "--arrival-radius-m".into(),
+            scenario.params.arrival_radius_m.to_string(),
+            "--gcs-silence".into(),
+            scenario.params.gcs_silence_policy.name().into(),
         ];
         a.extend(group_args.iter().cloned());
         a.extend(common_key.iter().cloned());

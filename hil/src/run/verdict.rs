@@ -23,6 +23,8 @@ pub fn verdict_from_recording(
     }
     let a = analyze(&read.messages, scenario);
     let recovers = gcs::recovers(scenario);
+    // The recorded states are what the payloads were told: GPS noise included.
+    let ground_m = crate::GROUND_HEIGHT_M + 3.0 * scenario.plant.gps_noise_m;
     let uavs: Vec<UavResult> = scenario
         .uavs
         .iter()
@@ -35,7 +37,13 @@ pub fn verdict_from_recording(
                 .unwrap_or([u.start[0], u.start[1], 0.0]);
             let path = a.path_length_m.get(&u.id).copied().unwrap_or(0.0);
             let cycles = status.map_or(0, |s| s.patrol_cycles_done);
-            UavResult::new(u, status.map(|s| s.mode), position, cycles, path)
+            UavResult::new(
+                u,
+                status.map(|s| s.mode),
+                position,
+                ground_m,
+                (cycles, path),
+            )
         })
         .collect();
     let all_completed = if recovers {

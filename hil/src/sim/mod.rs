@@ -19,6 +19,7 @@ use rand_chacha::ChaCha8Rng;
 use scenario::Scenario;
 use world::DelayQueue;
 
+use crate::GROUND_HEIGHT_M;
 use crate::models::{air_config, plant_config};
 use crate::separation::SeparationTracker;
 use crate::sink::{Recorded, Sink};
@@ -65,7 +66,7 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
         plant
             .add_uav(u.id, [u.start[0], u.start[1], 0.0])
             .with_context(|| format!("UAV {}", u.id))?;
-        nodes.insert(u.id, Node::new(u, options.key.clone())?);
+        nodes.insert(u.id, Node::new(u, &scenario.params, options.key.clone())?);
     }
     let mut timeline = gcs::Timeline::new(
         gcs::timeline_config(scenario),
@@ -76,7 +77,8 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
     let mut gcs_verifier = proto::Verifier::new(options.key.clone(), Default::default());
     let mut queue: DelayQueue<InFlight> = DelayQueue::new();
     let p = &scenario.params;
-    let mut separation = SeparationTracker::new(p.safe_distance_m, p.max_height_diff_m, 0.2);
+    let mut separation =
+        SeparationTracker::new(p.safe_distance_m, p.max_height_diff_m, GROUND_HEIGHT_M);
     let clearance_probe = crate::models::obstacles(scenario)?;
     let mut min_clearance: Option<f64> = None;
     let mut counts: BTreeMap<String, TopicCount> = BTreeMap::new();
@@ -254,7 +256,9 @@ fn summarize(
             let node = &nodes[&u.id];
             let position = plant.true_state(u.id).map_or([0.0; 3], |s| s.position);
             let mode = Some(node.payload.mode());
-            UavResult::new(u, mode, position, node.cycles_done(), node.path_length_m)
+            // The plant's true state: no GPS noise to allow for.
+            let flown = (node.cycles_done(), node.path_length_m);
+            UavResult::new(u, mode, position, GROUND_HEIGHT_M, flown)
         })
         .collect();
     let all_completed = if recovers {

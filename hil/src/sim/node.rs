@@ -34,9 +34,11 @@ pub struct Node {
 
 impl Node {
     /// A node for scenario UAV `u`.
-    pub fn new(u: &scenario::Uav, key: Option<Key>) -> Result<Self> {
+    pub fn new(u: &scenario::Uav, params: &scenario::Params, key: Option<Key>) -> Result<Self> {
         let mut config = PayloadConfig::new(u.id);
         config.priority = u.priority;
+        config.arrival_radius_m = params.arrival_radius_m;
+        config.gcs_silence = crate::models::gcs_silence(params.gcs_silence_policy);
         Ok(Self {
             payload: Payload::new(config).with_context(|| format!("payload of UAV {}", u.id))?,
             signer: Signer::new(u.id, key.clone()),

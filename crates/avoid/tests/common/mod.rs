@@ -26,6 +26,10 @@ pub struct Outcome {
     pub min_t_s: f64,
     pub arrivals_s: Vec<Option<f64>>,
     pub min_clearance_m: f64,
+    /// Per UAV: the largest distance from the straight line start–target, and the distance
+    /// flown until arrival.
+    pub max_lateral_m: Vec<f64>,
+    pub path_m: Vec<f64>,
     pub decisions: u64,
     pub no_admissible: u64,
     pub relaxed: u64,
@@ -107,6 +111,8 @@ pub fn fly_with_heartbeats(
         min_t_s: 0.0,
         arrivals_s: vec![None; uavs.len()],
         min_clearance_m: f64::INFINITY,
+        max_lateral_m: vec![0.0; uavs.len()],
+        path_m: vec![0.0; uavs.len()],
         decisions: 0,
         no_admissible: 0,
         relaxed: 0,
@@ -119,6 +125,10 @@ pub fn fly_with_heartbeats(
     let n = uavs.len();
     // Last report of each UAV: position, velocity, time.
     let mut reports: Vec<(DVec2, DVec2, f64)> = uavs.iter().map(|u| (u.pos, u.vel, 0.0)).collect();
+    let routes: Vec<(DVec2, DVec2)> = uavs
+        .iter()
+        .map(|u| (u.pos, (u.target - u.pos).normalize_or_zero()))
+        .collect();
     for step in 0..=steps {
         let t = step as f64 * dt;
         for (k, (u, r)) in uavs.iter().zip(reports.iter_mut()).enumerate() {
@@ -143,6 +153,7 @@ pub fn fly_with_heartbeats(
                     velocity: vel.extend(0.0),
                     priority: o.priority,
                     age_s: t - at,
+                    radius_m: params.safe_distance_m / 2.0,
                 },
             ));
             let own = Agent {
@@ -150,6 +161,7 @@ pub fn fly_with_heartbeats(
                 position: u.pos.extend(0.0),
                 velocity: u.vel.extend(0.0),
                 priority: u.priority,
+                radius_m: params.safe_distance_m / 2.0,
             };
             let d = decide_with(
                 &mut scratch,
@@ -173,9 +185,14 @@ pub fn fly_with_heartbeats(
             }
             commands[i] = d.chosen.truncate();
         }
-        for (u, c) in uavs.iter_mut().zip(&commands) {
+        for (k, (u, c)) in uavs.iter_mut().zip(&commands).enumerate() {
             u.vel = *c;
             u.pos += *c * dt;
+            if u.arrived_s.is_none() {
+                let (start, dir) = routes[k];
+                out.path_m[k] += c.length() * dt;
+                out.max_lateral_m[k] = out.max_lateral_m[k].max(dir.perp_dot(u.pos - start).abs());
+            }
         }
         out.end_s = t;
     }

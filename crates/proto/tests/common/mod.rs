@@ -256,6 +256,7 @@ pub fn any_gcs() -> impl Strategy<Value = GcsCommand> {
         Just(Command::Land),
         Just(Command::Hold),
         Just(Command::Resume),
+        Just(Command::KeepAlive),
     ];
     (target, any::<u32>(), command).prop_map(|(target, command_seq, command)| GcsCommand {
         target,

@@ -72,9 +72,40 @@ pub struct FlyArgs {
     /// Sim-time speed of the run (1 for real boards).
     #[arg(long, default_value_t = 1.0)]
     pub speed: f64,
+    /// A waypoint counts as reached within this horizontal distance (m).
+    #[arg(long, default_value_t = 5.0)]
+    pub arrival_radius_m: f64,
+    /// What to do while flying when the GCS has been silent for the mission's gcs_silence_s.
+    #[arg(long, value_enum, default_value_t = GcsSilence::Continue)]
+    pub gcs_silence: GcsSilence,
     /// Write the final counters as JSON to this file on exit.
     #[arg(long)]
     pub counters_out: Option<PathBuf>,
+}
+
+/// `--gcs-silence`: see [`payload::GcsSilencePolicy`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum GcsSilence {
+    /// Keep flying the mission (it is on board).
+    Continue,
+    /// Hold position until the GCS is heard again.
+    Hold,
+    /// Return to the launch point and land.
+    Recover,
+}
+
+impl FlyArgs {
+    /// The board-side configuration of UAV `id`.
+    pub fn payload_config(&self, id: u32) -> payload::PayloadConfig {
+        let mut config = payload::PayloadConfig::new(id);
+        config.arrival_radius_m = self.arrival_radius_m;
+        config.gcs_silence = match self.gcs_silence {
+            GcsSilence::Continue => payload::GcsSilencePolicy::Continue,
+            GcsSilence::Hold => payload::GcsSilencePolicy::Hold,
+            GcsSilence::Recover => payload::GcsSilencePolicy::Recover,
+        };
+        config
+    }
 }
 
 /// Where the payload reaches the plant.
@@ -155,6 +186,12 @@ pub fn run(args: Args) -> Result<()> {
     };
     if !(fly.speed.is_finite() && fly.speed > 0.0) {
         bail!("--speed {}: must be a positive number", fly.speed);
+    }
+    if !(fly.arrival_radius_m.is_finite() && fly.arrival_radius_m > 0.0) {
+        bail!(
+            "--arrival-radius-m {}: must be a positive number",
+            fly.arrival_radius_m
+        );
     }
     let key = match (&fly.key, fly.no_key) {
         (Some(path), _) => Some(net::read_key(path)?),

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use link::PayloadLink;
-use payload::{Event, Payload, PayloadConfig, Transmit};
+use payload::{Event, Payload, Transmit};
 use proto::{Message, Signer, Verifier};
 
 use crate::cli::FlyArgs;
@@ -54,7 +54,7 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
     args.groups()?;
     let (radio, inbox) = Radio::open(args)?;
     let link = crate::plant_link::open(&plant_addr, &args.namespace, id, key.clone())?;
-    let core = Payload::new(PayloadConfig::new(id))?;
+    let core = Payload::new(args.payload_config(id))?;
     let mut driver = Driver {
         core,
         link,
