@@ -54,6 +54,30 @@ impl UavResult {
     }
 }
 
+/// Counts of one MCAP topic over the run.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct TopicRecord {
+    /// Messages the recording holds.
+    pub recorded: u64,
+    /// Messages its sender says it sent (`None`: the sender does not count this topic alone).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sent: Option<u64>,
+}
+
+/// The recorded count of every topic.
+pub fn recorded_topics(counts: &BTreeMap<String, u64>) -> BTreeMap<String, TopicRecord> {
+    counts
+        .iter()
+        .map(|(topic, &recorded)| {
+            let r = TopicRecord {
+                recorded,
+                sent: None,
+            };
+            (topic.clone(), r)
+        })
+        .collect()
+}
+
 /// Counts of one kind of message over the run.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct TopicCount {
@@ -94,6 +118,10 @@ pub struct Summary {
     pub min_obstacle_clearance_m: Option<f64>,
     /// Message counts per kind.
     pub messages: BTreeMap<String, TopicCount>,
+    /// Message counts per MCAP topic: what the recording holds, and what the sender counted
+    /// where it counts per topic (each payload's commands, heartbeats and decisions, the GCS's
+    /// commands, the air's reports in `hil run`).
+    pub topics: BTreeMap<String, TopicRecord>,
     /// Where the GCS timeline ended.
     pub gcs_phase: String,
     /// Notes for a person (lost UAVs, process failures, forged datagrams...).

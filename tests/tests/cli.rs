@@ -151,6 +151,19 @@ fn every_help_exits_zero_and_names_its_options() {
             vec!["--downlink", "--uplink", "--key", "--speed"],
         ),
     ];
+    cases.extend([
+        (b.hil.as_path(), vec!["scenario", "--help"], vec!["show"]),
+        (
+            b.hil.as_path(),
+            vec!["scenario", "show", "--help"],
+            vec!["<NAME>"],
+        ),
+        (
+            b.payload.as_path(),
+            vec!["keygen", "--help"],
+            vec!["<FILE>"],
+        ),
+    ]);
     if top_text.contains("replay") {
         cases.push((&b.hil, vec!["replay", "--help"], vec!["Usage"]));
     }
@@ -389,7 +402,8 @@ fn keygen_writes_a_private_key_and_never_overwrites() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `--speed 0` (or negative) would stop sim time or divide by zero: every process refuses it.
+/// `--speed 0` (or negative) would stop sim time or divide by zero: every process that takes a
+/// speed refuses it (`hil sim` runs in virtual time and has none).
 #[test]
 fn every_process_refuses_a_speed_that_is_not_positive() {
     let b = common::bins();
@@ -408,11 +422,6 @@ fn every_process_refuses_a_speed_that_is_not_positive() {
         let s = speed_arg.as_str();
         let cases: Vec<(&str, &std::path::Path, Vec<&str>)> = vec![
             ("hil run", &b.hil, vec!["run", s, "--out", &out]),
-            (
-                "hil sim",
-                &b.hil,
-                vec!["sim", "paper-case4", s, "--out", &out],
-            ),
             (
                 "hil plant",
                 &b.hil,

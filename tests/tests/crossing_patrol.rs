@@ -175,6 +175,24 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
         plant["commands_received"]
     );
 
+    // summary.json's per-topic counts: the recording's, and sent = recorded wherever the
+    // sender counts the topic itself.
+    let topics = s["topics"].as_object().expect("summary.json topics");
+    for (topic, n) in &counts {
+        assert_eq!(topics[topic]["recorded"].as_u64(), Some(*n), "{topic}");
+    }
+    let counted: Vec<_> = topics
+        .iter()
+        .filter(|(_, c)| !c["sent"].is_null())
+        .collect();
+    assert!(
+        counted.len() > 3 * scenario.uavs.len(),
+        "too few topics with a sender's count: {counted:?}"
+    );
+    for (topic, c) in counted {
+        assert_eq!(c["sent"], c["recorded"], "{topic}: {c}");
+    }
+
     // The official Python reader reads the whole real file, with the same counts.
     if let Some(report) = common::read_with_python(&out.join("run.mcap")) {
         let py: BTreeMap<String, u64> =

@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use crate::analysis::analyze;
-use crate::summary::{Summary, TopicCount, UavResult};
+use crate::summary::{Summary, TopicCount, TopicRecord, UavResult};
 
 /// Builds the summary of a run of `scenario` from its MCAP and the counters its processes wrote.
 pub fn verdict_from_recording(
@@ -52,8 +52,11 @@ pub fn verdict_from_recording(
         uavs.iter().all(|u| u.cycles_done >= 1)
     };
     let mut messages: BTreeMap<String, TopicCount> = BTreeMap::new();
-    crate::sim::add_recorded_counts(&mut messages, &record::topic_counts(&read.messages));
+    let recorded = record::topic_counts(&read.messages);
+    crate::sim::add_recorded_counts(&mut messages, &recorded);
     add_sender_counts(&mut messages, counters, &mut notes);
+    let mut topics = crate::summary::recorded_topics(&recorded);
+    add_sender_topic_counts(&mut topics, counters);
     // The recorder must hold what the senders sent: say so when it does not.
     for (kind, c) in &messages {
         if c.sent > c.recorded {
@@ -80,6 +83,7 @@ pub fn verdict_from_recording(
         violations: a.separation.violations(),
         min_obstacle_clearance_m: a.min_obstacle_clearance_m,
         messages,
+        topics,
         gcs_phase: read_json(&counters.join("gcs.json"))
             .and_then(|v| v["phase"].as_str().map(str::to_string))
             .unwrap_or_else(|| "unknown".into()),
@@ -89,6 +93,35 @@ pub fn verdict_from_recording(
 
 fn read_json(path: &Path) -> Option<serde_json::Value> {
     serde_json::from_slice(&fs::read(path).ok()?).ok()
+}
+
+/// What the senders counted per topic, from the counters files of the processes.
+fn add_sender_topic_counts(topics: &mut BTreeMap<String, TopicRecord>, dir: &Path) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    let mut set = |topic: String, value: &serde_json::Value| {
+        if let Some(n) = value.as_u64() {
+            topics.entry(topic).or_default().sent = Some(n);
+        }
+    };
+    for entry in entries.flatten() {
+        let Some(v) = read_json(&entry.path()) else {
+            continue;
+        };
+        let name = entry.file_name().to_string_lossy().to_string();
+        if name.starts_with("payload-") {
+            let Some(id) = v["id"].as_u64() else { continue };
+            let c = &v["counters"];
+            set(record::topics::uav_cmd(id), &c["commands_sent"]);
+            set(record::topics::uav_heartbeat(id), &c["heartbeats_sent"]);
+            set(record::topics::uav_decision(id), &v["decisions_sent"]);
+        } else if name == "gcs.json" {
+            set(record::topics::GCS_COMMAND.into(), &v["commands_sent"]);
+        } else if name == "plant.json" {
+            set(record::topics::AIR_DELIVERY.into(), &v["air"]["reports"]);
+        }
+    }
 }
 
 /// What the senders say they sent, from the counters files of the processes.

@@ -278,6 +278,7 @@ fn summarize(
         violations: separation.violations(),
         min_obstacle_clearance_m,
         messages,
+        topics: BTreeMap::new(),
         gcs_phase: format!("{:?}", timeline.phase()),
         notes: Vec::new(),
     }

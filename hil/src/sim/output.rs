@@ -30,6 +30,7 @@ pub fn simulate_to_dir(scenario: &Scenario, options: &SimOptions, out: &Path) ->
     let mut sink = McapSink::new(recorder, scenario);
     let mut summary = simulate(scenario, options, &mut sink)?;
     add_recorded_counts(&mut summary.messages, sink.counts());
+    summary.topics = crate::summary::recorded_topics(sink.counts());
     if sink.errors() > 0 {
         summary
             .notes
