@@ -1,0 +1,72 @@
+//! The recorder killed mid-patrol (SIGKILL: nothing is flushed on the way out): `hil run` says
+//! so and stops the run, and `run.mcap` still reads up to its last complete chunk, about the
+//! moment of the crash; nothing is left running.
+
+mod common;
+
+use std::time::Duration;
+
+use nix::sys::signal::{Signal, kill};
+use nix::unistd::Pid;
+use proto::uav_to_uav::UavMode;
+
+#[test]
+fn a_killed_recorder_leaves_a_readable_recording() {
+    let scenario = scenario::builtin(scenario::DEFAULT_SCENARIO).expect("default scenario");
+    let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
+    let out = common::out_dir("recorder-sigkill");
+    let mut uplink: Option<common::Uplink> = None;
+    let mut killed_at: Option<f64> = None;
+    let r = common::run_hil_watching(
+        &common::run_args(None, &out, &[]),
+        &out,
+        Duration::from_secs(600),
+        |out| {
+            if killed_at.is_some() {
+                return;
+            }
+            let Some(p) = common::processes(out) else {
+                return;
+            };
+            let up = uplink.get_or_insert_with(|| common::Uplink::join(common::uplink_of(&p)));
+            up.poll();
+            if up.t_s >= 40.0 && up.all_in(&ids, UavMode::Mission) {
+                let pid = p["processes"]
+                    .as_array()
+                    .and_then(|l| l.iter().find(|e| e["name"] == "recorder"))
+                    .and_then(|e| e["pid"].as_u64())
+                    .expect("the recorder's pid in processes.json");
+                kill(Pid::from_raw(pid as i32), Signal::SIGKILL).expect("SIGKILL the recorder");
+                killed_at = Some(up.t_s);
+            }
+        },
+    );
+    let t = killed_at.expect("the swarm never was on mission after 40 s: nothing killed");
+    assert!(
+        !r.status.success(),
+        "hil run exited 0 without its recorder:\n{}",
+        r.stdout
+    );
+    common::assert_run_left_nothing(&out);
+    let s = common::summary(&out);
+    let notes = s["notes"].to_string();
+    assert!(notes.contains("recorder died"), "notes: {notes}");
+    let read = record::read_file(&out.join("run.mcap")).expect("the cut run.mcap reads");
+    assert!(
+        read.truncated,
+        "a SIGKILLed recorder cannot have finished the file"
+    );
+    let last_s = read
+        .messages
+        .iter()
+        .map(|m| m.log_time_ns)
+        .max()
+        .unwrap_or(0) as f64
+        / 1e9;
+    // Chunks close every second of log time; the uplink's clock is a little behind the plant.
+    assert!(
+        last_s >= t - 5.0,
+        "the readable part ends at {last_s:.1} s, the recorder died at about {t:.1} s"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
