@@ -65,8 +65,11 @@ fn ctrl_c_stops_the_run_cleanly() {
     assert!(!read.truncated, "run.mcap is cut short");
     let last_s = read
         .messages
-        .last()
-        .map_or(0.0, |m| m.log_time_ns as f64 / 1e9);
+        .iter()
+        .map(|m| m.log_time_ns)
+        .max()
+        .unwrap_or(0) as f64
+        / 1e9;
     assert!(
         last_s >= t - 1.0,
         "the recording ends at {last_s:.1} s, before the Ctrl-C at {t:.1} s"
