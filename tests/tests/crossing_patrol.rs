@@ -193,6 +193,17 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
         assert_eq!(c["sent"], c["recorded"], "{topic}: {c}");
     }
 
+    // The paper's Figures 23 and 24, as PNG and SVG.
+    for plot in ["flight_paths", "separation"] {
+        for ext in ["png", "svg"] {
+            let path = out.join(format!("{plot}.{ext}"));
+            let len = std::fs::metadata(&path).map_or(0, |m| m.len());
+            assert!(len > 1000, "{}: {len} bytes", path.display());
+        }
+    }
+    let png = std::fs::read(out.join("flight_paths.png")).expect("png");
+    assert!(png.starts_with(b"\x89PNG"), "flight_paths.png is not a PNG");
+
     // The official Python reader reads the whole real file, with the same counts.
     if let Some(report) = common::read_with_python(&out.join("run.mcap")) {
         let py: BTreeMap<String, u64> =
