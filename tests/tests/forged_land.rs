@@ -142,7 +142,7 @@ fn forged_land_commands_are_rejected_and_the_patrol_completes() {
         assert_eq!(rej["bad_tag"], ROUNDS, "UAV {id}: {rej}");
     }
     assert_eq!(
-        s["messages"]["heartbeat"]["rejected"].as_u64(),
+        s["messages"]["gcs_command"]["rejected"].as_u64(),
         Some(2 * ROUNDS * ids.len() as u64),
         "the payloads' rejections in the summary: {:#}",
         s["messages"]

@@ -158,7 +158,15 @@ fn add_sender_counts(
             let rejected: u64 = c["rejected"]
                 .as_object()
                 .map_or(0, |o| o.values().filter_map(|x| x.as_u64()).sum());
-            add("heartbeat", "rejected", &serde_json::json!(rejected));
+            // By what the rejected datagrams claimed to be, when the payload says so.
+            match v["rejected_by_kind"].as_object() {
+                Some(kinds) => {
+                    for (kind, n) in kinds {
+                        add(kind, "rejected", n);
+                    }
+                }
+                None => add("heartbeat", "rejected", &serde_json::json!(rejected)),
+            }
         } else if name == "plant.json" {
             add("state", "sent", &v["states_published"]);
             add("heartbeat", "delivered", &v["air"]["delivered"]);

@@ -2,7 +2,7 @@
 //! core's next deadline), then hands the core the sample and the datagrams that came meanwhile,
 //! and sends what the core wants sent.
 
-use std::collections::VecDeque;
+use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Receiver;
@@ -40,6 +40,18 @@ struct Driver {
     decisions_sent: u64,
     up_at: Instant,
     waiting_since: Instant,
+    /// Rejected datagrams by what they claim to be (the verifier counts by reason).
+    rejected_by_kind: BTreeMap<&'static str, u64>,
+}
+
+/// What a rejected datagram claims to be, from its unverified body: for the summary's rows.
+fn kind_of(bytes: &[u8]) -> &'static str {
+    match proto::decode(bytes) {
+        Ok((_, Message::Heartbeat(_))) => "heartbeat",
+        Ok((_, Message::Gcs(_))) => "gcs_command",
+        Ok(_) => "other",
+        Err(_) => "undecodable",
+    }
 }
 
 /// Flies until SIGINT or SIGTERM.
@@ -68,6 +80,7 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
         decisions_sent: 0,
         up_at: Instant::now(),
         waiting_since: Instant::now(),
+        rejected_by_kind: BTreeMap::new(),
     };
     tracing::info!("payload up");
     while !stop.load(Ordering::Relaxed) {
@@ -79,6 +92,7 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
             "id": id,
             "counters": driver.core.counters(),
             "decisions_sent": driver.decisions_sent,
+            "rejected_by_kind": driver.rejected_by_kind,
             "link": format!("{:?}", driver.link.stats()),
         });
         std::fs::write(path, serde_json::to_vec_pretty(&counters)?)
@@ -150,7 +164,10 @@ impl Driver {
                 Ok((header, other)) => {
                     tracing::debug!(sender = header.sender, kind = ?other.kind(), "ignored")
                 }
-                Err(reject) => tracing::warn!(%reject, "datagram rejected"),
+                Err(reject) => {
+                    tracing::warn!(%reject, "datagram rejected");
+                    *self.rejected_by_kind.entry(kind_of(bytes)).or_default() += 1;
+                }
             }
         }
         self.core.set_rejections(*self.verifier.counters());
