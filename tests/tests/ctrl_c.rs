@@ -3,11 +3,8 @@
 
 mod common;
 
-use std::time::Duration;
-
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
-use proto::uav_to_uav::UavMode;
 
 /// The parent of a process (`/proc/PID/stat` field 4): for a child of `hil run`, `hil run`.
 fn parent_of(pid: u32) -> Option<i32> {
@@ -21,29 +18,17 @@ fn ctrl_c_stops_the_run_cleanly() {
     let scenario = scenario::builtin(scenario::DEFAULT_SCENARIO).expect("default scenario");
     let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
     let out = common::out_dir("ctrl-c");
-    let mut uplink: Option<common::Uplink> = None;
-    let mut interrupted_at: Option<f64> = None;
-    let r = common::run_hil_watching(
+    let (r, interrupted_at) = common::run_hil_acting_on_mission(
         &common::run_args(None, &out, &[]),
         &out,
-        Duration::from_secs(600),
-        |out| {
-            if interrupted_at.is_some() {
-                return;
-            }
-            let Some(p) = common::processes(out) else {
-                return;
-            };
-            let up = uplink.get_or_insert_with(|| common::Uplink::join(common::uplink_of(&p)));
-            up.poll();
-            if up.t_s >= 40.0 && up.all_in(&ids, UavMode::Mission) {
-                let child = p["processes"][0]["pid"].as_u64().expect("a child's pid") as u32;
-                let hil = parent_of(child).expect("the parent of hil run's child");
-                // What the terminal does on Ctrl-C: SIGINT to the foreground process, `hil run`
-                // (its children are in a process group of their own).
-                kill(Pid::from_raw(hil), Signal::SIGINT).expect("SIGINT to hil run");
-                interrupted_at = Some(up.t_s);
-            }
+        &ids,
+        40.0,
+        |p| {
+            let child = p["processes"][0]["pid"].as_u64().expect("a child's pid") as u32;
+            let hil = parent_of(child).expect("the parent of hil run's child");
+            // What the terminal does on Ctrl-C: SIGINT to the foreground process, `hil run`
+            // (its children are in a process group of their own).
+            kill(Pid::from_raw(hil), Signal::SIGINT).expect("SIGINT to hil run");
         },
     );
     let t = interrupted_at.expect("the swarm never was on mission after 40 s: nothing sent");

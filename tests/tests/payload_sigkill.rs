@@ -4,11 +4,8 @@
 
 mod common;
 
-use std::time::Duration;
-
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
-use proto::uav_to_uav::UavMode;
 
 const VICTIM: u32 = 110;
 
@@ -18,30 +15,14 @@ fn a_killed_payload_is_reported_and_the_others_finish() {
     let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
     let max_age = scenario.params.heartbeat_max_age_s;
     let out = common::out_dir("sigkill");
-    let mut uplink: Option<common::Uplink> = None;
-    let mut killed_at: Option<f64> = None;
-    let r = common::run_hil_watching(
+    let (r, killed_at) = common::run_hil_acting_on_mission(
         &common::run_args(None, &out, &[]),
         &out,
-        Duration::from_secs(600),
-        |out| {
-            if killed_at.is_some() {
-                return;
-            }
-            let Some(p) = common::processes(out) else {
-                return;
-            };
-            let up = uplink.get_or_insert_with(|| common::Uplink::join(common::uplink_of(&p)));
-            up.poll();
-            if up.t_s >= 60.0 && up.all_in(&ids, UavMode::Mission) {
-                let pid = p["processes"]
-                    .as_array()
-                    .and_then(|l| l.iter().find(|e| e["uav"] == VICTIM))
-                    .and_then(|e| e["pid"].as_u64())
-                    .expect("the victim's pid in processes.json");
-                kill(Pid::from_raw(pid as i32), Signal::SIGKILL).expect("SIGKILL the payload");
-                killed_at = Some(up.t_s);
-            }
+        &ids,
+        60.0,
+        |p| {
+            let pid = common::pid_of(p, &format!("payload-{VICTIM}"));
+            kill(Pid::from_raw(pid), Signal::SIGKILL).expect("SIGKILL the payload");
         },
     );
     let t_kill = killed_at.expect("the swarm never was on mission after 60 s: nothing killed");

@@ -4,41 +4,22 @@
 
 mod common;
 
-use std::time::Duration;
-
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
-use proto::uav_to_uav::UavMode;
 
 #[test]
 fn a_killed_recorder_leaves_a_readable_recording() {
     let scenario = scenario::builtin(scenario::DEFAULT_SCENARIO).expect("default scenario");
     let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
     let out = common::out_dir("recorder-sigkill");
-    let mut uplink: Option<common::Uplink> = None;
-    let mut killed_at: Option<f64> = None;
-    let r = common::run_hil_watching(
+    let (r, killed_at) = common::run_hil_acting_on_mission(
         &common::run_args(None, &out, &[]),
         &out,
-        Duration::from_secs(600),
-        |out| {
-            if killed_at.is_some() {
-                return;
-            }
-            let Some(p) = common::processes(out) else {
-                return;
-            };
-            let up = uplink.get_or_insert_with(|| common::Uplink::join(common::uplink_of(&p)));
-            up.poll();
-            if up.t_s >= 40.0 && up.all_in(&ids, UavMode::Mission) {
-                let pid = p["processes"]
-                    .as_array()
-                    .and_then(|l| l.iter().find(|e| e["name"] == "recorder"))
-                    .and_then(|e| e["pid"].as_u64())
-                    .expect("the recorder's pid in processes.json");
-                kill(Pid::from_raw(pid as i32), Signal::SIGKILL).expect("SIGKILL the recorder");
-                killed_at = Some(up.t_s);
-            }
+        &ids,
+        40.0,
+        |p| {
+            let pid = common::pid_of(p, "recorder");
+            kill(Pid::from_raw(pid), Signal::SIGKILL).expect("SIGKILL the recorder");
         },
     );
     let t = killed_at.expect("the swarm never was on mission after 40 s: nothing killed");

@@ -463,3 +463,41 @@ pub fn read_with_python(mcap: &Path) -> Option<serde_json::Value> {
         }
     }
 }
+
+/// `hil run` with `args` (see [`run_hil_watching`]), calling `act` once with the run's
+/// `processes.json` as soon as the uplink shows every UAV of `ids` on mission at sim time
+/// `at_s` or later — a test's fault injection. Returns the outcome and the sim time it acted at.
+pub fn run_hil_acting_on_mission(
+    args: &[String],
+    out: &Path,
+    ids: &[u32],
+    at_s: f64,
+    mut act: impl FnMut(&serde_json::Value),
+) -> (Outcome, Option<f64>) {
+    let mut uplink: Option<Uplink> = None;
+    let mut acted_at: Option<f64> = None;
+    let outcome = run_hil_watching(args, out, Duration::from_secs(600), |out| {
+        if acted_at.is_some() {
+            return;
+        }
+        let Some(p) = processes(out) else {
+            return;
+        };
+        let up = uplink.get_or_insert_with(|| Uplink::join(uplink_of(&p)));
+        up.poll();
+        if up.t_s >= at_s && up.all_in(ids, proto::uav_to_uav::UavMode::Mission) {
+            act(&p);
+            acted_at = Some(up.t_s);
+        }
+    });
+    (outcome, acted_at)
+}
+
+/// The pid of the process `name` (e.g. "recorder", "payload-110") in a run's `processes.json`.
+pub fn pid_of(procs: &serde_json::Value, name: &str) -> i32 {
+    procs["processes"]
+        .as_array()
+        .and_then(|l| l.iter().find(|e| e["name"] == name))
+        .and_then(|e| e["pid"].as_u64())
+        .unwrap_or_else(|| panic!("no {name} in processes.json: {procs}")) as i32
+}
