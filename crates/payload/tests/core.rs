@@ -114,6 +114,16 @@ impl Bench {
     fn gcs(&mut self, seq: u32, command: Command) {
         self.uav.handle_gcs(self.t, &gcs(seq, command));
     }
+
+    /// The usual start: a first sample, the mission (seq 1), launch (2), climb to altitude, and
+    /// the mission started (3).
+    fn start_mission(&mut self, route: Vec<[f64; 2]>, mode: RouteMode) {
+        self.step();
+        self.gcs(1, Command::Params(mission(route, mode)));
+        self.gcs(2, Command::Launch);
+        self.run_until(30.0, |b| b.uav.status().at_altitude);
+        self.gcs(3, Command::StartMission);
+    }
 }
 
 #[test]
@@ -238,14 +248,7 @@ fn an_invalid_mission_is_refused_and_the_old_one_kept() {
 #[test]
 fn a_stale_plant_commands_zero_velocity_and_recovers() {
     let mut b = Bench::new();
-    b.step();
-    b.gcs(
-        1,
-        Command::Params(mission(vec![[300.0, 0.0]], RouteMode::Goto)),
-    );
-    b.gcs(2, Command::Launch);
-    b.run_until(30.0, |b| b.uav.status().at_altitude);
-    b.gcs(3, Command::StartMission);
+    b.start_mission(vec![[300.0, 0.0]], RouteMode::Goto);
     b.run_until(5.0, |b| b.t > b.t.floor() + 0.85);
     // No state sample for 2 s: the driver calls handle_timeout.
     let t = b.t + 2.0;
@@ -355,14 +358,7 @@ fn a_silent_gcs_is_met_with_the_configured_policy() {
         let mut config = PayloadConfig::new(ID);
         config.gcs_silence = policy;
         let mut b = Bench::with(config);
-        b.step();
-        b.gcs(
-            1,
-            Command::Params(mission(vec![[300.0, 0.0], [600.0, 0.0]], RouteMode::Patrol)),
-        );
-        b.gcs(2, Command::Launch);
-        b.run_until(30.0, |b| b.uav.status().at_altitude);
-        b.gcs(3, Command::StartMission);
+        b.start_mission(vec![[300.0, 0.0], [600.0, 0.0]], RouteMode::Patrol);
         let silent_from = b.t;
         b.run_until(29.0, |b| b.t > silent_from + 28.0);
         assert_eq!(
@@ -388,14 +384,7 @@ fn the_arrival_radius_is_the_configured_one() {
         let mut config = PayloadConfig::new(ID);
         config.arrival_radius_m = radius;
         let mut b = Bench::with(config);
-        b.step();
-        b.gcs(
-            1,
-            Command::Params(mission(vec![[100.0, 0.0]], RouteMode::Goto)),
-        );
-        b.gcs(2, Command::Launch);
-        b.run_until(30.0, |b| b.uav.status().at_altitude);
-        b.gcs(3, Command::StartMission);
+        b.start_mission(vec![[100.0, 0.0]], RouteMode::Goto);
         b.run_until(60.0, |b| b.uav.status().patrol_cycles_done >= 1);
         b.position[0]
     };
@@ -413,14 +402,7 @@ fn keep_alives_keep_the_gcs_heard_and_change_nothing() {
     let mut config = PayloadConfig::new(ID);
     config.gcs_silence = GcsSilencePolicy::Hold;
     let mut b = Bench::with(config);
-    b.step();
-    b.gcs(
-        1,
-        Command::Params(mission(vec![[300.0, 0.0], [600.0, 0.0]], RouteMode::Patrol)),
-    );
-    b.gcs(2, Command::Launch);
-    b.run_until(30.0, |b| b.uav.status().at_altitude);
-    b.gcs(3, Command::StartMission);
+    b.start_mission(vec![[300.0, 0.0], [600.0, 0.0]], RouteMode::Patrol);
     let commands = b.uav.counters().commands_received;
     // 90 s with a keep-alive every 10 s (100 steps of T).
     for step in 0..900 {
