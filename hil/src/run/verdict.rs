@@ -54,9 +54,10 @@ pub fn verdict_from_recording(
     let mut messages: BTreeMap<String, TopicCount> = BTreeMap::new();
     let recorded = record::topic_counts(&read.messages);
     crate::sim::add_recorded_counts(&mut messages, &recorded);
-    add_sender_counts(&mut messages, counters, &mut notes);
+    let files = read_counters(counters, &mut notes);
+    add_sender_counts(&mut messages, &files, &mut notes);
     let mut topics = crate::summary::recorded_topics(&recorded);
-    add_sender_topic_counts(&mut topics, counters);
+    add_sender_topic_counts(&mut topics, &files);
     // The recorder must hold what the senders sent: say so when it does not.
     for (kind, c) in &messages {
         if c.sent > c.recorded {
@@ -95,21 +96,34 @@ fn read_json(path: &Path) -> Option<serde_json::Value> {
     serde_json::from_slice(&fs::read(path).ok()?).ok()
 }
 
-/// What the senders counted per topic, from the counters files of the processes.
-fn add_sender_topic_counts(topics: &mut BTreeMap<String, TopicRecord>, dir: &Path) {
+/// The counters files the processes wrote on exit (`OUT/counters/*.json`), by file name.
+fn read_counters(dir: &Path, notes: &mut Vec<String>) -> Vec<(String, serde_json::Value)> {
     let Ok(entries) = fs::read_dir(dir) else {
-        return;
+        return Vec::new();
     };
+    let mut files = Vec::new();
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().to_string();
+        match read_json(&entry.path()) {
+            Some(v) => files.push((name, v)),
+            None => notes.push(format!("counters file {name} is missing or unreadable")),
+        }
+    }
+    files.sort_by(|a, b| a.0.cmp(&b.0));
+    files
+}
+
+/// What the senders counted per topic.
+fn add_sender_topic_counts(
+    topics: &mut BTreeMap<String, TopicRecord>,
+    files: &[(String, serde_json::Value)],
+) {
     let mut set = |topic: String, value: &serde_json::Value| {
         if let Some(n) = value.as_u64() {
             topics.entry(topic).or_default().sent = Some(n);
         }
     };
-    for entry in entries.flatten() {
-        let Some(v) = read_json(&entry.path()) else {
-            continue;
-        };
-        let name = entry.file_name().to_string_lossy().to_string();
+    for (name, v) in files {
         if name.starts_with("payload-") {
             let Some(id) = v["id"].as_u64() else { continue };
             let c = &v["counters"];
@@ -124,21 +138,13 @@ fn add_sender_topic_counts(topics: &mut BTreeMap<String, TopicRecord>, dir: &Pat
     }
 }
 
-/// What the senders say they sent, from the counters files of the processes.
+/// What the senders say they sent, per kind; the GCS's reports become notes.
 fn add_sender_counts(
     messages: &mut BTreeMap<String, TopicCount>,
-    dir: &Path,
+    files: &[(String, serde_json::Value)],
     notes: &mut Vec<String>,
 ) {
-    let Ok(entries) = fs::read_dir(dir) else {
-        return;
-    };
-    for entry in entries.flatten() {
-        let name = entry.file_name().to_string_lossy().to_string();
-        let Some(v) = read_json(&entry.path()) else {
-            notes.push(format!("counters file {name} is missing or unreadable"));
-            continue;
-        };
+    for (name, v) in files {
         let mut add = |kind: &str, field: &str, value: &serde_json::Value| {
             let n = value.as_u64().unwrap_or(0);
             let c = messages.entry(kind.into()).or_default();
@@ -201,7 +207,8 @@ mod tests {
         });
         fs::write(dir.join("gcs.json"), gcs.to_string()).unwrap();
         let (mut messages, mut notes) = (BTreeMap::new(), Vec::new());
-        add_sender_counts(&mut messages, &dir, &mut notes);
+        let files = read_counters(&dir, &mut notes);
+        add_sender_counts(&mut messages, &files, &mut notes);
         fs::remove_dir_all(&dir).unwrap();
         assert_eq!(messages["gcs_command"].sent, 3);
         assert_eq!(
