@@ -7,6 +7,8 @@
 //! when none of those is admissible — the intersections of boundary rays with each other and
 //! with the reachable set's edge, plus a polar ring on that edge and an escape direction.
 
+use std::sync::LazyLock;
+
 use glam::DVec2;
 
 use crate::cone::Shape;
@@ -22,6 +24,9 @@ pub(crate) struct Reach {
 }
 
 const TOL: f64 = 1e-9;
+
+/// Relative slack of [`Reach::ray_may_meet`], far above rounding errors and `TOL`.
+const SLACK: f64 = 1e-6;
 
 /// Parameter interval of `o + t d` (unit `d`) inside the disc `(center, r)`.
 fn disc_interval(o: DVec2, d: DVec2, center: DVec2, r: f64) -> Option<(f64, f64)> {
@@ -79,6 +84,28 @@ impl Reach {
         }
     }
 
+    /// False only when no point of the ray `o + t d` (`t >= -TOL`) comes within `TOL` of the
+    /// set: each disc is widened by a slack far above rounding errors.
+    fn ray_may_meet(&self, o: DVec2, d: DVec2) -> bool {
+        let widened = |center: DVec2, r: f64| {
+            let slack = SLACK * (1.0 + r + (o - center).length());
+            disc_interval(o, d, center, r + slack).map(|(lo, hi)| (lo.max(-slack), hi))
+        };
+        let Some((mut lo, mut hi)) = widened(DVec2::ZERO, self.vmax) else {
+            return false;
+        };
+        if self.limited() {
+            let Some((l2, h2)) = widened(self.c, self.dv) else {
+                return false;
+            };
+            lo = lo.max(l2);
+            hi = hi.min(h2);
+        }
+        // Written so that NaN keeps the ray.
+        let apart = lo > hi;
+        !apart
+    }
+
     /// Parameter interval `[lo, hi]` (with `lo >= 0`) of the ray `o + t d` inside the set.
     pub(crate) fn ray_interval(&self, o: DVec2, d: DVec2) -> Option<(f64, f64)> {
         let (mut lo, mut hi) = disc_interval(o, d, DVec2::ZERO, self.vmax)?;
@@ -91,6 +118,11 @@ impl Reach {
         (lo <= hi).then_some((lo, hi))
     }
 }
+
+/// The 16 unit directions of the ring of `phase2`, computed once.
+static RING: LazyLock<[DVec2; 16]> = LazyLock::new(|| {
+    std::array::from_fn(|k| DVec2::from_angle(k as f64 * std::f64::consts::TAU / 16.0))
+});
 
 /// A candidate velocity and its cost `|v - v_desired|²`.
 #[derive(Clone, Copy, Debug)]
@@ -140,6 +172,8 @@ pub(crate) fn phase2<'a>(
     out: &mut Vec<Cand>,
 ) {
     rays.clear();
+    // At most three rays a shape: one allocation rather than growing step by step.
+    rays.reserve(3 * shapes.size_hint().0);
     let mut escape = DVec2::ZERO;
     for s in shapes {
         s.rays(true, |o, d| rays.push((o, d)));
@@ -149,6 +183,9 @@ pub(crate) fn phase2<'a>(
             escape -= axis;
         }
     }
+    // A ray that misses the reachable set gives neither endpoints nor reachable
+    // intersections: dropping it saves most of the pairs below.
+    rays.retain(|&(o, d)| reach.ray_may_meet(o, d));
     for &(o, d) in rays.iter() {
         if let Some((lo, hi)) = reach.ray_interval(o, d) {
             push(out, vd, o + d * lo);
@@ -173,8 +210,7 @@ pub(crate) fn phase2<'a>(
             }
         }
     }
-    for k in 0..16 {
-        let u = DVec2::from_angle(k as f64 * std::f64::consts::TAU / 16.0);
+    for &u in RING.iter() {
         push(out, vd, reach.project(u * reach.vmax));
         if reach.dv.is_finite() {
             push(out, vd, reach.project(reach.c + u * reach.dv));

@@ -73,8 +73,9 @@ fn in_cone(w: DVec2, right: DVec2, left: DVec2) -> bool {
 }
 
 impl Shape {
-    /// True when `v` is forbidden. `relaxed` drops the pass-on-the-right restriction.
-    #[inline]
+    /// True when `v` is forbidden. `relaxed` drops the pass-on-the-right restriction. Always
+    /// inlined: it runs for every candidate and shape, and a call costs as much as the test.
+    #[inline(always)]
     pub(crate) fn forbids(&self, v: DVec2, ctx: &Ctx<'_>, relaxed: bool) -> bool {
         match *self {
             Shape::Cone {

@@ -195,7 +195,24 @@ fn search(
     rays: &mut Vec<(DVec2, DVec2)>,
     tried: &mut u32,
 ) -> Option<DVec2> {
-    let admissible = |v: DVec2| active.iter().all(|a| !a.shape.forbids(v, ctx, false));
+    // Nearby candidates tend to be forbidden by the same shape, so the last one that forbade
+    // is tested first (the order of the tests does not change their conjunction).
+    let mut hint = 0;
+    let mut admissible = |v: DVec2| {
+        if active
+            .get(hint)
+            .is_some_and(|a| a.shape.forbids(v, ctx, false))
+        {
+            return false;
+        }
+        match active.iter().position(|a| a.shape.forbids(v, ctx, false)) {
+            None => true,
+            Some(i) => {
+                hint = i;
+                false
+            }
+        }
+    };
     cands.clear();
     let first = reach.project(vd);
     *tried += 1;
