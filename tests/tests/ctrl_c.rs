@@ -48,13 +48,7 @@ fn ctrl_c_stops_the_run_cleanly() {
     );
     let read = record::read_file(&out.join("run.mcap")).expect("run.mcap reads");
     assert!(!read.truncated, "run.mcap is cut short");
-    let last_s = read
-        .messages
-        .iter()
-        .map(|m| m.log_time_ns)
-        .max()
-        .unwrap_or(0) as f64
-        / 1e9;
+    let last_s = common::latest_log_time_s(&read.messages);
     assert!(
         last_s >= t - 1.0,
         "the recording ends at {last_s:.1} s, before the Ctrl-C at {t:.1} s"

@@ -37,13 +37,7 @@ fn a_killed_recorder_leaves_a_readable_recording() {
         read.truncated,
         "a SIGKILLed recorder cannot have finished the file"
     );
-    let last_s = read
-        .messages
-        .iter()
-        .map(|m| m.log_time_ns)
-        .max()
-        .unwrap_or(0) as f64
-        / 1e9;
+    let last_s = common::latest_log_time_s(&read.messages);
     // Chunks close every second of log time; the uplink's clock is a little behind the plant.
     assert!(
         last_s >= t - 5.0,

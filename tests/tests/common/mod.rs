@@ -501,3 +501,8 @@ pub fn pid_of(procs: &serde_json::Value, name: &str) -> i32 {
         .and_then(|e| e["pid"].as_u64())
         .unwrap_or_else(|| panic!("no {name} in processes.json: {procs}")) as i32
 }
+
+/// The latest log time (sim time, s) among recorded messages; 0 for none.
+pub fn latest_log_time_s(messages: &[record::RecordedMessage]) -> f64 {
+    messages.iter().map(|m| m.log_time_ns).max().unwrap_or(0) as f64 / 1e9
+}
