@@ -76,6 +76,15 @@ impl Namespace {
         &self.0
     }
 
+    /// True for a [`Namespace::unique`] name whose creating process still runs.
+    fn owner_alive(&self) -> bool {
+        self.0
+            .strip_prefix("hil-")
+            .and_then(|rest| rest.split('-').next())
+            .and_then(|pid| pid.parse::<u32>().ok())
+            .is_some_and(|pid| std::path::Path::new(&format!("/proc/{pid}")).exists())
+    }
+
     /// The iceoryx2 service name of UAV `id`'s state samples (publish-subscribe and event).
     pub fn state_service(&self, id: u32) -> String {
         format!("{}/uav/{id}/state", self.0)
@@ -213,12 +222,16 @@ impl FromStr for Namespace {
 /// machine (a crashed or killed run), and the leftover files of namespaces that no longer have
 /// any node. Returns how many dead nodes were cleaned. `hil run` calls this before it starts.
 ///
-/// A namespace whose very first node is being created at this moment could lose its node counter
-/// file; that costs nothing but a restarted counter, since node ids also hold the pid and time.
+/// A namespace of a run that is still alive ([`Namespace::unique`]'s `hil-<pid>-…` with that
+/// process running) is left alone: a node it is creating at this moment can look dead to the
+/// sweep, which would remove its services under it (seen: two payloads of a run that never
+/// received a sample).
 pub fn cleanup_dead_nodes() -> Result<usize, CleanupError> {
     let mut total = 0;
     for ns in namespaces_on_disk() {
-        total += ns.cleanup_dead_nodes()?;
+        if !ns.owner_alive() {
+            total += ns.cleanup_dead_nodes()?;
+        }
     }
     Ok(total)
 }

@@ -16,7 +16,7 @@ fn main() -> ExitCode {
     if let Ok(spec) = std::env::var(CHILD_ENV) {
         return child(&spec);
     }
-    let tests: [(&str, fn()); 3] = [
+    let tests: [(&str, fn()); 4] = [
         (
             "samples_and_commands_cross_processes",
             samples_and_commands_cross_processes,
@@ -25,6 +25,10 @@ fn main() -> ExitCode {
         (
             "a_crashed_run_is_cleaned_up_by_the_next_start",
             a_crashed_run_is_cleaned_up_by_the_next_start,
+        ),
+        (
+            "a_live_runs_namespace_is_not_swept",
+            a_live_runs_namespace_is_not_swept,
         ),
     ];
     for (name, test) in tests {
@@ -138,7 +142,10 @@ fn killed_payload_is_cleaned_up() {
 /// What `hil run` does before it starts: sweep every namespace on the machine, not only its own
 /// fresh one, so a run that crashed (SIGKILL: no destructor ran) leaves nothing behind for long.
 fn a_crashed_run_is_cleaned_up_by_the_next_start() {
-    let crashed = Namespace::unique();
+    // A run's namespace names the process that made it; here one that has ended.
+    let mut gone = std::process::Command::new("true").spawn().unwrap();
+    gone.wait().unwrap();
+    let crashed = Namespace::new(&format!("hil-{}-c0ffee00", gone.id())).unwrap();
     let mut child = spawn_child("hang", &crashed, 9);
     wait_for_ready(&mut child);
     child.kill().unwrap();
@@ -149,4 +156,21 @@ fn a_crashed_run_is_cleaned_up_by_the_next_start() {
     assert!(cleaned >= 1, "cleaned {cleaned} dead nodes");
     assert_eq!(crashed.resource_files(), Vec::<std::path::PathBuf>::new());
     assert!(!link::namespaces_on_disk().contains(&crashed));
+}
+
+/// The sweep leaves a live run's namespace alone, dead nodes and all: its owner cleans it, and a
+/// node it is creating right now could look dead.
+fn a_live_runs_namespace_is_not_swept() {
+    let live = Namespace::unique(); // `hil-<this test's pid>-…`
+    let mut child = spawn_child("hang", &live, 11);
+    wait_for_ready(&mut child);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    link::cleanup_dead_nodes().unwrap();
+    assert!(
+        !live.resource_files().is_empty(),
+        "a live run's namespace was swept"
+    );
+    assert_eq!(live.cleanup_dead_nodes().unwrap(), 1);
+    assert_eq!(live.resource_files(), Vec::<std::path::PathBuf>::new());
 }

@@ -87,10 +87,9 @@ pub fn run(args: PlantArgs) -> Result<()> {
     let key = crate::key_from_args(args.key.as_deref(), args.no_key)?;
     let stop = crate::stop_flag()?;
     let seed = args.seed.unwrap_or(scenario.seed);
+    // No sweep of dead nodes here: the payloads are starting at this moment, and a node being
+    // created can look dead. `hil run` sweeps the namespaces of ended runs before it starts.
     let ns = link::Namespace::new(&args.namespace).context("--namespace")?;
-    if let Err(e) = ns.cleanup_dead_nodes() {
-        tracing::warn!(error = %e, "could not clean up dead iceoryx2 nodes");
-    }
     let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
     let mut plant = world::Plant::new(plant_config(&scenario, seed))?;
     let mut endpoints: BTreeMap<u32, Box<dyn PlantEndpoint>> = BTreeMap::new();
