@@ -15,7 +15,8 @@
 //!   [`shm::COMMAND_QUEUE_DEPTH`] commands behind, the oldest are overwritten;
 //! - each run uses its own [`Namespace`], so runs and tests on one machine never see each other;
 //!   the last endpoint of a namespace to drop removes its files, and [`cleanup_dead_nodes`]
-//!   removes what crashed or killed processes left behind.
+//!   (called by `hil run` before it starts) removes what ended runs' crashed or killed processes
+//!   left behind, never touching a live run's namespace.
 //!
 //! A payload binary takes its transport as a [`LinkSpec`] (`shm:<namespace>` or
 //! `udp:<host>:<port>`); the recorder observes a shared-memory link with [`shm::ShmTap`].
