@@ -183,6 +183,13 @@ impl<W: Write + Seek> Sink for McapSink<W> {
                     sample,
                 );
             }
+            Recorded::Truth { id, sample } => self.json(
+                &topics::plant_truth(id),
+                schemas::TRUTH.0,
+                &schemas::TRUTH.1,
+                t_ns,
+                sample,
+            ),
             Recorded::Command { id, command } => self.json(
                 &topics::uav_cmd(id),
                 schemas::COMMAND.0,

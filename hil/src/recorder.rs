@@ -147,12 +147,14 @@ impl Decoder {
         let id = header.sender;
         match &message {
             Message::State(s) => self.t_s = self.t_s.max(s.t_s),
+            Message::Truth(s) => self.t_s = self.t_s.max(s.t_s),
             Message::Air(r) => self.t_s = self.t_s.max(r.t_s),
             _ => {}
         }
         let t = self.t_s;
         match &message {
             Message::State(sample) => sink.record(t, Recorded::State { id, sample }),
+            Message::Truth(sample) => sink.record(t, Recorded::Truth { id, sample }),
             Message::Command(command) => sink.record(t, Recorded::Command { id, command }),
             Message::Heartbeat(heartbeat) => sink.record(
                 t,

@@ -13,6 +13,11 @@ pub static STATE: TopicSchema = (
     "swarm_hil.StateSample",
     LazyLock::new(schema_for::<proto::plant_to_uav::StateSample>),
 );
+/// `/plant/<id>/truth`.
+pub static TRUTH: TopicSchema = (
+    "swarm_hil.TruthSample",
+    LazyLock::new(schema_for::<proto::plant_to_recorder::TruthSample>),
+);
 /// `/uav/<id>/cmd`.
 pub static COMMAND: TopicSchema = (
     "swarm_hil.VelocityCommand",

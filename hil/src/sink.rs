@@ -5,6 +5,7 @@
 
 use proto::air_to_recorder::AirReport;
 use proto::gcs_to_uav::GcsCommand;
+use proto::plant_to_recorder::TruthSample;
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_gcs::UavStatus;
 use proto::uav_to_plant::VelocityCommand;
@@ -13,12 +14,19 @@ use proto::uav_to_uav::Heartbeat;
 /// One thing seen in a run.
 #[derive(Debug)]
 pub enum Recorded<'a> {
-    /// A plant state sample for a UAV (true state as published).
+    /// A plant state sample for a UAV, as the UAV was given it (GPS noise included).
     State {
         /// UAV id.
         id: u32,
         /// The sample.
         sample: &'a StateSample,
+    },
+    /// The plant's true state of a UAV at the same step.
+    Truth {
+        /// UAV id.
+        id: u32,
+        /// The true state.
+        sample: &'a TruthSample,
     },
     /// A velocity command from a UAV's payload.
     Command {

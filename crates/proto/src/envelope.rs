@@ -117,6 +117,7 @@ pub(crate) fn encode_with(
         Message::BridgeHello(m) => body_into(m, &mut out)?,
         Message::Air(m) => body_into(m, &mut out)?,
         Message::Decision(m) => body_into(m, &mut out)?,
+        Message::Truth(m) => body_into(m, &mut out)?,
     }
     let body_len = out.len() - HEADER_LEN;
     let len = out.len() + if tagger.is_some() { TAG_LEN } else { 0 };
@@ -236,6 +237,7 @@ pub(crate) fn decode_body(header: &Header, body: &[u8]) -> Result<Message, Decod
         Kind::BridgeHello => Message::BridgeHello(body_from(body)?),
         Kind::Air => Message::Air(body_from(body)?),
         Kind::Decision => Message::Decision(body_from(body)?),
+        Kind::Truth => Message::Truth(body_from(body)?),
     };
     validate(header.sender, &msg)?;
     Ok(msg)

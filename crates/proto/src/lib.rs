@@ -4,8 +4,8 @@
 //!
 //! Modules are named by direction: [`gcs_to_uav`], [`uav_to_uav`] (the heartbeat of the
 //! paper's Table 2), [`uav_to_gcs`], [`plant_to_uav`] and [`uav_to_plant`] (the UDP plant
-//! bridge of remote boards), [`uav_to_recorder`] (avoidance decision traces) and
-//! [`air_to_recorder`]. The envelope layout is in [`envelope`].
+//! bridge of remote boards), [`uav_to_recorder`] (avoidance decision traces),
+//! [`plant_to_recorder`] (ground truth) and [`air_to_recorder`]. The envelope layout is in [`envelope`].
 //!
 //! The crate is pure: it opens no socket and reads no clock. Time comes in as `now_us`,
 //! microseconds of whatever clock the driver uses (wall clock in real processes, virtual time
@@ -32,6 +32,7 @@ pub mod envelope;
 mod error;
 pub mod gcs_to_uav;
 mod key;
+pub mod plant_to_recorder;
 pub mod plant_to_uav;
 mod sign;
 pub mod uav_to_gcs;
@@ -78,6 +79,8 @@ pub enum Message {
     Air(air_to_recorder::AirReport),
     /// UAV → recorder avoidance decision trace.
     Decision(uav_to_recorder::DecisionTrace),
+    /// Plant → recorder ground truth of one UAV.
+    Truth(plant_to_recorder::TruthSample),
 }
 
 /// The kind byte of the envelope, one per [`Message`] variant.
@@ -100,11 +103,13 @@ pub enum Kind {
     Air = 7,
     /// [`Message::Decision`].
     Decision = 8,
+    /// [`Message::Truth`].
+    Truth = 9,
 }
 
 impl Kind {
     /// Every kind, in wire order.
-    pub const ALL: [Kind; 8] = [
+    pub const ALL: [Kind; 9] = [
         Kind::Gcs,
         Kind::Heartbeat,
         Kind::Status,
@@ -113,6 +118,7 @@ impl Kind {
         Kind::BridgeHello,
         Kind::Air,
         Kind::Decision,
+        Kind::Truth,
     ];
 
     /// The kind with this wire byte.
@@ -131,6 +137,7 @@ impl Kind {
             Kind::BridgeHello => "bridge_hello",
             Kind::Air => "air",
             Kind::Decision => "decision",
+            Kind::Truth => "truth",
         }
     }
 }
@@ -147,6 +154,7 @@ impl Message {
             Message::BridgeHello(_) => Kind::BridgeHello,
             Message::Air(_) => Kind::Air,
             Message::Decision(_) => Kind::Decision,
+            Message::Truth(_) => Kind::Truth,
         }
     }
 }

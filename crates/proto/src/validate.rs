@@ -32,6 +32,11 @@ pub(crate) fn validate(sender: u32, msg: &Message) -> Result<(), Invalid> {
             finite("velocity", &c.velocity)
         }
         Message::Decision(d) => finite("t_s", &[d.t_s]),
+        Message::Truth(s) => {
+            finite("t_s", &[s.t_s])?;
+            finite("position", &s.position)?;
+            finite("velocity", &s.velocity)
+        }
         Message::Air(a) => {
             finite("t_s", &[a.t_s])?;
             if let crate::air_to_recorder::Outcome::Delivered { latency_ms } = a.outcome {

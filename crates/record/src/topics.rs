@@ -15,9 +15,15 @@ pub const TF: &str = crate::foxglove::TF_TOPIC;
 /// Foxglove scene updates.
 pub const SCENE: &str = crate::foxglove::SCENE_TOPIC;
 
-/// `/plant/<id>/state`: the plant's true state of a UAV.
+/// `/plant/<id>/state`: the state the plant gave a UAV (GPS noise included, when the scenario
+/// has it): what the UAV believed.
 pub fn plant_state(id: impl Display) -> String {
     format!("/plant/{id}/state")
+}
+
+/// `/plant/<id>/truth`: the plant's true state of a UAV, what the judge measures.
+pub fn plant_truth(id: impl Display) -> String {
+    format!("/plant/{id}/truth")
 }
 
 /// `/uav/<id>/cmd`: the velocity command a payload sent to the plant.
