@@ -5,6 +5,7 @@
 
 pub mod analysis;
 pub mod cli;
+pub mod judging;
 pub mod mcap_sink;
 pub mod models;
 pub mod plant;
@@ -13,7 +14,6 @@ pub mod replay;
 pub mod report;
 pub mod run;
 pub mod schemas;
-pub mod separation;
 pub mod sim;
 pub mod sink;
 pub mod summary;

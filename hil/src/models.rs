@@ -72,6 +72,79 @@ pub fn air_config(scenario: &Scenario, seed: u64) -> world::AirConfig {
     }
 }
 
+/// The world (plant, air, command latency) of a scenario, shared by `hil plant` and `hil sim`.
+pub fn world(scenario: &Scenario, seed: u64) -> Result<world::World<Vec<u8>>> {
+    let uavs: Vec<(u32, [f64; 2])> = scenario.uavs.iter().map(|u| (u.id, u.start)).collect();
+    world::World::new(
+        plant_config(scenario, seed),
+        air_config(scenario, seed),
+        &uavs,
+    )
+    .context("the scenario's world")
+}
+
+/// The judge of a run of `scenario`: its limits, obstacles, UAVs, missions and scripted faults.
+pub fn judge_config(scenario: &Scenario) -> judge::JudgeConfig {
+    let p = &scenario.params;
+    let mut c = judge::JudgeConfig::new(
+        p.safe_distance_m,
+        p.max_height_diff_m,
+        crate::GROUND_HEIGHT_M,
+    );
+    c.landing_tolerance_m = crate::LANDING_TOLERANCE_M;
+    c.recovers = gcs::recovers(scenario);
+    c.obstacles = scenario
+        .obstacles
+        .iter()
+        .map(|o| match o {
+            scenario::Obstacle::Circle { center, radius_m } => judge::Obstacle::Circle {
+                center: *center,
+                radius_m: *radius_m,
+            },
+            scenario::Obstacle::Polygon { vertices } => judge::Obstacle::Polygon {
+                vertices: vertices.clone(),
+            },
+        })
+        .collect();
+    c.uavs = scenario
+        .uavs
+        .iter()
+        .map(|u| judge::UavPlan {
+            id: u.id,
+            launch: u.start,
+        })
+        .collect();
+    c.scripted = scenario
+        .faults
+        .iter()
+        .map(|f| match f {
+            scenario::Fault::Outage { uav, from_s, to_s } => judge::ScriptedFault {
+                uav: Some(*uav),
+                from_s: *from_s,
+                to_s: *to_s,
+                what: format!("[[fault]] outage of UAV {uav}, {from_s}–{to_s} s"),
+            },
+            scenario::Fault::Loss { from_s, to_s, loss } => judge::ScriptedFault {
+                uav: None,
+                from_s: *from_s,
+                to_s: *to_s,
+                what: format!("[[fault]] loss {loss} on every link, {from_s}–{to_s} s"),
+            },
+            scenario::Fault::Latency {
+                from_s,
+                to_s,
+                extra_ms,
+            } => judge::ScriptedFault {
+                uav: None,
+                from_s: *from_s,
+                to_s: *to_s,
+                what: format!("[[fault]] {extra_ms} ms extra latency, {from_s}–{to_s} s"),
+            },
+        })
+        .collect();
+    c
+}
+
 /// The scenario's obstacles, preprocessed (for clearance measurements).
 pub fn obstacles(scenario: &Scenario) -> Result<avoid::Obstacles> {
     let shapes: Vec<avoid::ObstacleShape> = scenario

@@ -14,7 +14,7 @@ pub fn write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) {
 
 fn try_write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) -> anyhow::Result<()> {
     let read = record::read_file(mcap)?;
-    let a = analyze(&read.messages, scenario);
+    let a = analyze(&read.messages, scenario, Vec::new());
     let tracks: Vec<plots::Track> = scenario
         .uavs
         .iter()

@@ -26,6 +26,10 @@ const DEFAULT_HEARTBEAT_MAX_AGE_S: f64 = 3.0;
 const DEFAULT_GCS_SILENCE_S: f64 = 30.0;
 /// State samples averaged to decide touchdown: 1 s at the paper's 10 Hz sampling.
 const LANDING_WINDOW: usize = 10;
+/// Samples (2 s at 10 Hz) whose mean height says whether the UAV is at its cruise altitude: a
+/// noisy GPS fix alone (σ = 3 m) is almost never within the 1 m tolerance, and the GCS waits for
+/// every UAV to be at altitude before it starts the mission.
+const ALTITUDE_WINDOW: usize = 20;
 /// Landing aims a little below ground so the plant's ground clamp ends the descent briskly.
 const TOUCHDOWN_TARGET_Z: f64 = -0.5;
 
@@ -60,6 +64,8 @@ pub struct Payload {
     last_decision_mode: Option<avoid::DecisionMode>,
     /// Heights of the last samples while landing (see `settled_on_ground`).
     ground_window: VecDeque<f64>,
+    /// Heights of the last [`ALTITUDE_WINDOW`] samples (see `at_altitude`).
+    altitude_window: VecDeque<f64>,
     counters: PayloadCounters,
     transmits: VecDeque<Transmit>,
     events: VecDeque<Event>,
@@ -97,6 +103,7 @@ impl Payload {
             duplicate_id_seen: false,
             last_decision_mode: None,
             ground_window: VecDeque::with_capacity(LANDING_WINDOW),
+            altitude_window: VecDeque::with_capacity(ALTITUDE_WINDOW),
             counters: PayloadCounters::default(),
             transmits: VecDeque::new(),
             events: VecDeque::new(),
@@ -142,6 +149,10 @@ impl Payload {
         }
         self.state = Some(sample);
         self.state_received_s = now_s;
+        if self.altitude_window.len() == ALTITUDE_WINDOW {
+            self.altitude_window.pop_front();
+        }
+        self.altitude_window.push_back(sample.position[2]);
         if self.mode == UavMode::Failsafe {
             let back = self.resume_mode;
             self.set_mode(now_s, back);
@@ -254,8 +265,31 @@ impl Payload {
         self.position().z > self.config.ground_height_m
     }
 
+    /// At the cruise altitude on the mean height of the last samples (all there are, up to
+    /// [`ALTITUDE_WINDOW`]): with an exact plant the same as the latest sample within the
+    /// tolerance once the climb has ended.
     fn at_altitude(&self) -> bool {
-        (self.position().z - self.cruise_altitude()).abs() <= self.config.altitude_tolerance_m
+        let n = self.altitude_window.len();
+        if n == 0 {
+            return false;
+        }
+        let mean = self.altitude_window.iter().sum::<f64>() / n as f64;
+        (mean - self.cruise_altitude()).abs() <= self.config.altitude_tolerance_m
+            && (self.position().z - self.cruise_altitude()).abs()
+                <= self.config.altitude_tolerance_m + 3.0 * self.noise_allowance_m()
+    }
+
+    /// How far a single fix may be off while the mean is at altitude: the spread of the window.
+    fn noise_allowance_m(&self) -> f64 {
+        let n = self.altitude_window.len() as f64;
+        let mean = self.altitude_window.iter().sum::<f64>() / n.max(1.0);
+        let var = self
+            .altitude_window
+            .iter()
+            .map(|z| (z - mean).powi(2))
+            .sum::<f64>()
+            / n.max(1.0);
+        var.sqrt()
     }
 
     /// Landed once the mean height of the last [`LANDING_WINDOW`] samples is on the ground: a

@@ -13,6 +13,8 @@
 //!   [`Topology`] (full, range, the ring / line / tree of the paper's Figure 2, explicit edges),
 //!   loss, latency, jitter, scheduled [`Outage`]s (Case 3) and [`LinkFault`] windows.
 //! - [`DelayQueue`]: releases delivered items in (sim time, insertion) order.
+//! - [`World`]: one step of both, the same for the plant process and `hil sim`, with the
+//!   velocity commands' one-period latency.
 //!
 //! ```
 //! use world::{Air, AirConfig, DelayQueue, Fate, Plant, PlantConfig, Topology};
@@ -46,9 +48,11 @@ mod error;
 mod plant;
 mod realism;
 mod topology;
+mod world;
 
 pub use air::{Air, AirConfig, DropReason, Fate, LinkFault, Outage};
 pub use delay_queue::DelayQueue;
 pub use error::{AddUavError, AirConfigError, CommandError, PlantConfigError};
 pub use plant::{Plant, PlantConfig, UavState};
 pub use topology::Topology;
+pub use world::{World, WorldError};

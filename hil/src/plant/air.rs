@@ -6,7 +6,6 @@ use std::net::{SocketAddr, UdpSocket};
 
 use proto::air_to_recorder::{AirReport, DropReason, Outcome};
 use proto::{Message, Verifier};
-use world::DelayQueue;
 
 use crate::models::drop_reason;
 
@@ -27,37 +26,34 @@ pub struct AirCounters {
     pub reports: u64,
 }
 
-/// The emulator's state.
+/// The emulator's state: the link model and the copies in flight are the world's.
 pub struct AirEmulator {
-    model: world::Air,
     /// Learnt from each UAV's own verified datagrams (a forgery cannot redirect a UAV's traffic).
     addresses: BTreeMap<u32, SocketAddr>,
     verifier: Verifier,
-    queue: DelayQueue<(u32, Vec<u8>)>,
     /// Counters for the summary.
     pub counters: AirCounters,
 }
 
 impl AirEmulator {
-    /// An emulator with this link model.
-    pub fn new(model: world::Air, key: Option<proto::Key>) -> Self {
+    /// An emulator verifying with this key.
+    pub fn new(key: Option<proto::Key>) -> Self {
         Self {
-            model,
             addresses: BTreeMap::new(),
             verifier: Verifier::new(key, Default::default()),
-            queue: DelayQueue::new(),
             counters: AirCounters::default(),
         }
     }
 
-    /// A datagram from `src` at sim time `t`: decide each receiver's copy; returns the reports.
+    /// A datagram from `src`, sent at the world's current instant: decide each receiver's copy;
+    /// returns the reports.
     pub fn receive(
         &mut self,
-        t: f64,
         bytes: Vec<u8>,
         src: SocketAddr,
-        positions: &dyn Fn(u32) -> Option<[f64; 3]>,
+        world: &mut world::World<Vec<u8>>,
     ) -> Vec<AirReport> {
+        let t = world.t_s();
         self.counters.received += 1;
         let Ok((header, Message::Heartbeat(_))) = proto::decode(&bytes) else {
             self.counters.unparseable += 1;
@@ -74,7 +70,8 @@ impl AirEmulator {
             self.addresses.insert(header.sender, src);
         }
         let mut reports = Vec::new();
-        for (to, fate) in self.model.route(t, header.sender, positions) {
+        let known = |to: u32| self.addresses.contains_key(&to);
+        for (to, fate) in world.route(header.sender, &bytes, &known) {
             // The fate goes to the recorder now, so a copy the air cannot address is a drop
             // now, not a "delivered" that never leaves.
             let outcome = match fate {
@@ -83,12 +80,9 @@ impl AirEmulator {
                     self.counters.receiver_unknown += 1;
                     Outcome::Dropped(DropReason::ReceiverUnknown)
                 }
-                world::Fate::Deliver { latency_s } => {
-                    self.queue.push(t + latency_s, (to, bytes.clone()));
-                    Outcome::Delivered {
-                        latency_ms: (latency_s * 1e3) as f32,
-                    }
-                }
+                world::Fate::Deliver { latency_s } => Outcome::Delivered {
+                    latency_ms: (latency_s * 1e3) as f32,
+                },
                 world::Fate::Drop(reason) => {
                     self.counters.dropped += 1;
                     Outcome::Dropped(drop_reason(reason))
@@ -106,10 +100,10 @@ impl AirEmulator {
         reports
     }
 
-    /// Sends every copy due at sim time `t`.
-    pub fn deliver_due(&mut self, t: f64, socket: &UdpSocket) {
-        while let Some((_, (to, bytes))) = self.queue.pop_due(t) {
-            // Queued only with a known address, and addresses are never forgotten.
+    /// Sends every copy due at the world's current instant.
+    pub fn deliver_due(&mut self, world: &mut world::World<Vec<u8>>, socket: &UdpSocket) {
+        for (to, bytes) in world.take_due() {
+            // A copy for an unknown address was already reported dropped.
             if let Some(addr) = self.addresses.get(&to) {
                 self.counters.delivered += 1;
                 if let Err(e) = socket.send_to(&bytes, addr) {

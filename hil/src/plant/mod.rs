@@ -16,7 +16,6 @@ use anyhow::{Context, Result, bail};
 use link::PlantEndpoint;
 use proto::{Message, Signer};
 
-use crate::models::{air_config, plant_config};
 pub use air::{AirCounters, AirEmulator};
 
 /// Sender id of the air emulator's reports on the wire.
@@ -76,6 +75,8 @@ pub struct PlantCounters {
     pub late_steps: u64,
     /// Times a UAV was made to hold because its payload fell silent.
     pub command_losses: u64,
+    /// Commands that reached the plant after the step they were meant for (a late payload).
+    pub late_commands: u64,
 }
 
 /// Runs the plant until SIGINT/SIGTERM or the scenario's duration.
@@ -91,14 +92,13 @@ pub fn run(args: PlantArgs) -> Result<()> {
     // created can look dead. `hil run` sweeps the namespaces of ended runs before it starts.
     let ns = link::Namespace::new(&args.namespace).context("--namespace")?;
     let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
-    let mut plant = world::Plant::new(plant_config(&scenario, seed))?;
+    let mut world = crate::models::world(&scenario, seed)?;
     let mut endpoints: BTreeMap<u32, Box<dyn PlantEndpoint>> = BTreeMap::new();
     let bridge = match args.bridge {
         Some(addr) => Some(link::udp::UdpBridge::bind(addr, key.clone())?),
         None => None,
     };
     for u in &scenario.uavs {
-        plant.add_uav(u.id, [u.start[0], u.start[1], 0.0])?;
         let endpoint: Box<dyn PlantEndpoint> = if args.bridge_uavs.contains(&u.id) {
             let b = bridge.as_ref().context("--bridge-uav needs --bridge")?;
             Box::new(b.endpoint(u.id)?)
@@ -110,10 +110,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
         };
         endpoints.insert(u.id, endpoint);
     }
-    let mut air = AirEmulator::new(
-        world::Air::new(air_config(&scenario, seed), &ids)?,
-        key.clone(),
-    );
+    let mut air = AirEmulator::new(key.clone());
     let air_socket = net::unicast(args.air).with_context(|| format!("air socket {}", args.air))?;
     let (air_tx, air_inbox) = channel();
     net::spawn_receiver("air", air_socket.try_clone()?, air_tx, |bytes, src| {
@@ -131,72 +128,49 @@ pub fn run(args: PlantArgs) -> Result<()> {
         sent: 0,
     };
     let mut counters = PlantCounters::default();
-    let period = plant_config(&scenario, seed).sample_period_s;
-    let wall_period = Duration::from_secs_f64(period / args.speed);
+    let wall_period = Duration::from_secs_f64(world.sample_period_s() / args.speed);
     let started = Instant::now();
     tracing::info!(uavs = ids.len(), speed = args.speed, "plant up");
     let mut seqs: BTreeMap<u32, u64> = BTreeMap::new();
     let mut last_command_s: BTreeMap<u32, (f64, Instant)> = BTreeMap::new();
-    while !stop.load(Ordering::Relaxed) && plant.t_s() <= scenario.duration_s {
-        let deadline = started + wall_period * (plant.step_index() as u32);
+    // One sampling instant after another, in the order of `world::World`: the states of t go
+    // out; while the plant waits for its next step the payloads answer (commands decided on t,
+    // heartbeats sent at t); then the step, and the copies due at the new instant.
+    publish_states(&world, &mut endpoints, &mut tap, &mut counters, &mut seqs);
+    while !stop.load(Ordering::Relaxed) && world.t_s() < scenario.duration_s {
+        let deadline = started + wall_period * (world.step_index() as u32 + 1);
         let now = Instant::now();
         if deadline > now {
             thread::sleep(deadline - now);
         } else if now - deadline > wall_period {
             counters.late_steps += 1;
         }
-        let t = plant.t_s();
-        // The air: new heartbeats in, due copies out.
-        while let Ok((bytes, src)) = air_inbox.try_recv() {
-            let reports = air.receive(t, bytes, src, &|j| plant.true_state(j).map(|s| s.position));
-            for r in reports {
-                tap.send(&Message::Air(r), None);
-            }
-        }
-        air.deliver_due(t, &air_socket);
-        // Commands in (one sample after the payload decided: the link latency of a real HIL).
         drain_commands(
             &mut endpoints,
-            &mut plant,
+            &mut world,
             &mut tap,
             &mut counters,
             &mut last_command_s,
         );
-        // States out.
-        for (&id, endpoint) in endpoints.iter_mut() {
-            let Some(s) = plant.reported_state(id) else {
-                continue;
-            };
-            let seq = seqs.entry(id).or_insert(0);
-            *seq += 1;
-            let sample = link::StateSample {
-                t_s: t,
-                position: s.position,
-                velocity: s.velocity,
-                seq: *seq,
-            };
-            match endpoint.publish_state(&sample) {
-                Ok(()) => counters.states_published += 1,
-                Err(e) => tracing::warn!(id, error = %e, "state link"),
+        while let Ok((bytes, src)) = air_inbox.try_recv() {
+            for r in air.receive(bytes, src, &mut world) {
+                tap.send(&Message::Air(r), None);
             }
-            let wire = proto::plant_to_uav::StateSample {
-                t_s: t,
-                position: s.position,
-                velocity: s.velocity,
-            };
-            tap.send(&Message::State(wire), Some(id));
         }
-        plant.step();
+        world.step();
         counters.steps += 1;
+        air.deliver_due(&mut world, &air_socket);
+        publish_states(&world, &mut endpoints, &mut tap, &mut counters, &mut seqs);
     }
-    // The payloads stop first: what they sent last is still applied and recorded.
+    // The payloads stop first: what they sent last is still recorded.
     drain_commands(
         &mut endpoints,
-        &mut plant,
+        &mut world,
         &mut tap,
         &mut counters,
         &mut last_command_s,
     );
+    counters.late_commands = world.late_commands();
     counters.tapped = tap.sent;
     counters.air = air.counters;
     tracing::info!(?counters, "plant stopping");
@@ -207,6 +181,46 @@ pub fn run(args: PlantArgs) -> Result<()> {
     Ok(())
 }
 
+/// The states of this instant to every payload, and the states and ground truth to the recorder.
+fn publish_states(
+    world: &world::World<Vec<u8>>,
+    endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
+    tap: &mut Tap,
+    counters: &mut PlantCounters,
+    seqs: &mut BTreeMap<u32, u64>,
+) {
+    let t = world.t_s();
+    for (&id, endpoint) in endpoints.iter_mut() {
+        let (Some(s), Some(truth)) = (world.reported_state(id), world.true_state(id)) else {
+            continue;
+        };
+        let seq = seqs.entry(id).or_insert(0);
+        *seq += 1;
+        let sample = link::StateSample {
+            t_s: t,
+            position: s.position,
+            velocity: s.velocity,
+            seq: *seq,
+        };
+        match endpoint.publish_state(&sample) {
+            Ok(()) => counters.states_published += 1,
+            Err(e) => tracing::warn!(id, error = %e, "state link"),
+        }
+        let wire = proto::plant_to_uav::StateSample {
+            t_s: t,
+            position: s.position,
+            velocity: s.velocity,
+        };
+        tap.send(&Message::State(wire), Some(id));
+        let truth = proto::plant_to_recorder::TruthSample {
+            t_s: t,
+            position: truth.position,
+            velocity: truth.velocity,
+        };
+        tap.send(&Message::Truth(truth), Some(id));
+    }
+}
+
 /// Like a flight controller whose offboard setpoints stop (PX4's offboard-loss failsafe), a UAV
 /// whose payload sent no command for this long (sim s, and at least [`COMMAND_LOSS_WALL`] of wall
 /// time, so a payload briefly starved of CPU at a high `--speed` is not taken for dead) holds
@@ -215,20 +229,21 @@ pub const COMMAND_LOSS_S: f64 = 1.0;
 /// See [`COMMAND_LOSS_S`].
 pub const COMMAND_LOSS_WALL: Duration = Duration::from_millis(500);
 
-/// Applies the payloads' new commands; a UAV silent for [`COMMAND_LOSS_S`] is made to hold.
+/// Hands the payloads' new commands to the world (they fly from the next step); a UAV silent
+/// for [`COMMAND_LOSS_S`] is made to hold.
 fn drain_commands(
     endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
-    plant: &mut world::Plant,
+    world: &mut world::World<Vec<u8>>,
     tap: &mut Tap,
     counters: &mut PlantCounters,
     last_command_s: &mut BTreeMap<u32, (f64, Instant)>,
 ) {
-    let t = plant.t_s();
+    let t = world.t_s();
     for (&id, endpoint) in endpoints.iter_mut() {
         if let Some((last, at)) = last_command_s.get(&id).copied()
             && t - last > COMMAND_LOSS_S
             && at.elapsed() > COMMAND_LOSS_WALL
-            && plant.command(id).is_some_and(|c| c != [0.0; 3])
+            && world.command(id).is_some_and(|c| c != [0.0; 3])
         {
             tracing::warn!(
                 id,
@@ -236,14 +251,14 @@ fn drain_commands(
                 "no velocity command for {COMMAND_LOSS_S} s: holding"
             );
             counters.command_losses += 1;
-            plant.set_command(id, [0.0; 3]).ok();
+            world.hold(id);
         }
         loop {
             match endpoint.try_recv_command() {
                 Ok(Some(c)) => {
                     counters.commands_received += 1;
                     last_command_s.insert(id, (t, Instant::now()));
-                    if plant.set_command(id, c.velocity).is_ok() {
+                    if world.submit_command(id, c.velocity, c.t_s).is_ok() {
                         let cmd = proto::uav_to_plant::VelocityCommand {
                             t_s: c.t_s,
                             velocity: c.velocity,

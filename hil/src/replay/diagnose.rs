@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use super::evidence::{self, Cause, Context, Evidence};
 use super::timeline::Timeline;
-use crate::separation::MinSeparation;
+use judge::{Judgement, MinSeparation};
 
 /// How the diagnosis looks.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -85,6 +85,8 @@ pub struct Diagnosis {
     pub undecodable: BTreeMap<String, u64>,
     /// Violations, or the closest approaches when there are none (after the pair filter).
     pub encounters: Vec<Encounter>,
+    /// The judge's verdict on the recording: the same as `hil run`'s and `hil sim`'s.
+    pub judgement: Judgement,
 }
 
 /// Diagnoses the `messages` of a run of `scenario`. `truncation` is the reader's reason when
@@ -95,26 +97,22 @@ pub fn diagnose(
     truncation: Option<String>,
     options: &Options,
 ) -> Diagnosis {
-    let analysis = crate::analysis::analyze(messages, scenario);
+    let analysis = crate::analysis::analyze(messages, scenario, Vec::new());
     let timeline = Timeline::new(messages);
-    let violations = analysis.separation.violations();
+    let violations = analysis.judgement.violations.clone();
     let wanted = |pair: (u32, u32)| options.pair.is_none_or(|p| p == pair);
     let mut encounters: Vec<Encounter> = violations
         .iter()
         .filter(|v| wanted(v.pair))
-        .map(|v| {
-            let (t_min_s, _) = closest_in(&timeline, scenario, v.pair, v.t_start_s, v.t_end_s)
-                .unwrap_or((v.t_start_s, v.min_distance_m));
-            Encounter {
-                kind: EncounterKind::Violation,
-                pair: v.pair,
-                t_start_s: v.t_start_s,
-                t_end_s: v.t_end_s,
-                min_distance_m: v.min_distance_m,
-                t_min_s,
-                open_at_end: v.t_end_s >= analysis.end_s - 0.5,
-                causes: Vec::new(),
-            }
+        .map(|v| Encounter {
+            kind: EncounterKind::Violation,
+            pair: v.pair,
+            t_start_s: v.t_start_s,
+            t_end_s: v.t_end_s,
+            min_distance_m: v.min_distance_m,
+            t_min_s: v.t_min_s,
+            open_at_end: v.t_end_s >= analysis.end_s - 0.5,
+            causes: Vec::new(),
         })
         .collect();
     if violations.is_empty() {
@@ -147,11 +145,12 @@ pub fn diagnose(
         truncated: truncation.is_some(),
         truncation,
         safe_distance_m: scenario.params.safe_distance_m,
-        min_separation: analysis.separation.min().cloned(),
+        min_separation: analysis.judgement.min_separation_m.clone(),
         violations: violations.len(),
         pair_filter: options.pair,
         undecodable: timeline.undecodable.clone(),
         encounters,
+        judgement: analysis.judgement,
     }
 }
 
@@ -207,36 +206,26 @@ fn cause(uav: u32, other: u32, evidence: Evidence) -> Cause {
 }
 
 /// The true horizontal distance of a pair at each of `a`'s state samples where both are
-/// airborne and within the height gate (the same rule as the separation tracker).
+/// airborne and within the height gate (the judge's rule).
 fn pair_distances(
     t: &Timeline,
     scenario: &scenario::Scenario,
     (a, b): (u32, u32),
 ) -> impl Iterator<Item = (f64, f64)> {
-    let max_dz = scenario.params.max_height_diff_m;
+    let p = &scenario.params;
+    let gate = judge::PairTracker::new(
+        p.safe_distance_m,
+        p.max_height_diff_m,
+        crate::GROUND_HEIGHT_M,
+    );
     t.states
         .get(&a)
         .into_iter()
         .flatten()
         .filter_map(move |(ts, sa)| {
             let sb = t.state_at(b, *ts)?;
-            let (pa, pb) = (sa.position, sb.position);
-            (pa[2] > 0.2 && pb[2] > 0.2 && (pa[2] - pb[2]).abs() <= max_dz)
-                .then(|| (*ts, (pa[0] - pb[0]).hypot(pa[1] - pb[1])))
+            gate.distance(sa.position, sb.position).map(|d| (*ts, d))
         })
-}
-
-/// When in `[from_s, to_s]` the pair was closest, and how close.
-fn closest_in(
-    t: &Timeline,
-    scenario: &scenario::Scenario,
-    pair: (u32, u32),
-    from_s: f64,
-    to_s: f64,
-) -> Option<(f64, f64)> {
-    pair_distances(t, scenario, pair)
-        .filter(|(ts, _)| *ts >= from_s - 1e-9 && *ts <= to_s + 1e-9)
-        .min_by(|x, y| x.1.total_cmp(&y.1))
 }
 
 /// Every distinct close approach of every pair as (time, distance, pair): a pair's approach

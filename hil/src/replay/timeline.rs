@@ -11,8 +11,11 @@ use record::RecordedMessage;
 /// Per UAV and per kind, the recorded messages in time order (seconds of sim time).
 #[derive(Debug, Default)]
 pub struct Timeline {
-    /// True states from the plant (`/plant/<id>/state`).
+    /// True states from the plant (`/plant/<id>/truth`; in a recording without ground truth,
+    /// the states the UAVs were given).
     pub states: BTreeMap<u32, Vec<(f64, StateSample)>>,
+    /// The states the UAVs were given (`/plant/<id>/state`: GPS noise included).
+    pub reported: BTreeMap<u32, Vec<(f64, StateSample)>>,
     /// Heartbeats each UAV sent (`/uav/<id>/heartbeat`): its own entry, then what it knew.
     pub heartbeats: BTreeMap<u32, Vec<(f64, Heartbeat)>>,
     /// Avoidance decisions (`/uav/<id>/decision`).
@@ -44,9 +47,13 @@ impl Timeline {
             let Some(id) = crate::analysis::uav_of(&m.topic) else {
                 continue;
             };
-            let ok = if m.topic.starts_with("/plant/") && m.topic.ends_with("/state") {
+            let ok = if m.topic.starts_with("/plant/") && m.topic.ends_with("/truth") {
                 m.json()
                     .map(|s| t.states.entry(id).or_default().push((at, s)))
+                    .is_ok()
+            } else if m.topic.starts_with("/plant/") && m.topic.ends_with("/state") {
+                m.json()
+                    .map(|s| t.reported.entry(id).or_default().push((at, s)))
                     .is_ok()
             } else if m.topic.ends_with("/heartbeat") {
                 m.json()
@@ -66,7 +73,14 @@ impl Timeline {
                 t.bad(&m.topic);
             }
         }
+        // An older recording has no ground truth: its given states are the best there is.
+        if t.states.is_empty() {
+            t.states = t.reported.clone();
+        }
         // A live recorder interleaves processes; sort once so every lookup can bisect.
+        for v in t.reported.values_mut() {
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
         for v in t.states.values_mut() {
             v.sort_by(|a, b| a.0.total_cmp(&b.0));
         }

@@ -212,12 +212,12 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
 
     write_processes(out, &procs, &namespace, &layout)?;
     let mut notes = Vec::new();
-    let mut dead_uavs = Vec::new();
+    // What only this supervisor sees: processes that ended; the judge weighs them.
+    let mut events: Vec<judge::Event> = Vec::new();
     let mut progress = progress::Progress::new(&layout, scenario.duration_s);
     // Wall-time budget: the scenario's duration at this speed, plus start-up slack.
     let budget =
         Duration::from_secs_f64(scenario.duration_s / args.speed) + Duration::from_secs(30);
-    let mut gcs_ok = false;
     loop {
         std::thread::sleep(Duration::from_millis(200));
         progress.update();
@@ -231,9 +231,16 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
                     // Without a recovery in the scenario nobody lands, so the GCS's "not
                     // every UAV landed" (exit 1) is expected: the verdict then rests on the
                     // mission cycles in the recording. Any other failure still fails the run.
-                    gcs_ok =
+                    let gcs_ok =
                         status.success() || (!gcs::recovers(&scenario) && status.code() == Some(1));
                     if !gcs_ok {
+                        let t = progress.t_s();
+                        events.push(judge::Event::new(
+                            judge::EventKind::ProcessFailed,
+                            None,
+                            (t, t),
+                            format!("the GCS ended with {status}"),
+                        ));
                         progress.println(&format!(
                             "gcs (pid {}) ended: {status}; its log ends:\n{}",
                             p.pid(),
@@ -249,10 +256,13 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
                         p.log_tail(8)
                     );
                     progress.println(&msg);
-                    notes.push(format!(
-                        "UAV {id}: payload process died ({status}) — a lost UAV"
+                    let t = progress.t_s();
+                    events.push(judge::Event::new(
+                        judge::EventKind::PayloadDied,
+                        Some(id),
+                        (t, f64::INFINITY),
+                        format!("the payload process of UAV {id} died ({status})"),
                     ));
-                    dead_uavs.push(id);
                 }
                 Role::Plant | Role::Recorder => {
                     let msg = format!(
@@ -263,6 +273,13 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
                     );
                     progress.println(&msg);
                     notes.push(format!("{} died ({status}): run stopped", p.name));
+                    let t = progress.t_s();
+                    events.push(judge::Event::new(
+                        judge::EventKind::ProcessFailed,
+                        None,
+                        (t, t),
+                        format!("{} died ({status}): run stopped", p.name),
+                    ));
                     fatal = true;
                 }
             }
@@ -297,17 +314,8 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
         &mcap,
         &counters,
         args.seed.unwrap_or(scenario.seed),
+        events,
     )?;
-    if !gcs_ok {
-        summary.all_completed = false;
-    }
-    for u in summary
-        .uavs
-        .iter_mut()
-        .filter(|u| dead_uavs.contains(&u.id))
-    {
-        u.lost = true;
-    }
     summary.notes.extend(notes);
     crate::sim::write_summary(out, &summary)?;
     crate::report::write_plots(out, &scenario, &mcap);

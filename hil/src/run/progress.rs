@@ -81,6 +81,11 @@ impl Progress {
     }
 
     /// A line above the bar (or on stderr).
+    pub fn t_s(&self) -> f64 {
+        self.t_s
+    }
+
+    /// Prints a line above the bar.
     pub fn println(&self, msg: &str) {
         match &self.bar {
             Some(bar) => bar.println(msg),

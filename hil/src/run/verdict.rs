@@ -7,55 +7,29 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use crate::analysis::analyze;
-use crate::summary::{Summary, TopicCount, TopicRecord, UavResult};
+use crate::summary::{Summary, TopicCount, TopicRecord};
 
-/// Builds the summary of a run of `scenario` from its MCAP and the counters its processes wrote.
+/// Builds the summary of a run of `scenario` from its MCAP and the counters its processes wrote;
+/// `external` are the events `hil run` saw itself (processes that died).
 pub fn verdict_from_recording(
     scenario: &scenario::Scenario,
     mcap: &Path,
     counters: &Path,
     seed: u64,
+    mut external: Vec<judge::Event>,
 ) -> Result<Summary> {
     let read = record::read_file(mcap).with_context(|| format!("reading {}", mcap.display()))?;
     let mut notes = Vec::new();
     if read.truncated {
         notes.push("run.mcap was cut short; read up to its last complete chunk".to_string());
     }
-    let a = analyze(&read.messages, scenario);
-    let recovers = gcs::recovers(scenario);
-    // The recorded states are what the payloads were told: GPS noise included.
-    let ground_m = crate::GROUND_HEIGHT_M + 3.0 * scenario.plant.gps_noise_m;
-    let uavs: Vec<UavResult> = scenario
-        .uavs
-        .iter()
-        .map(|u| {
-            let status = a.last_status.get(&u.id);
-            let position = a
-                .last_position
-                .get(&u.id)
-                .copied()
-                .unwrap_or([u.start[0], u.start[1], 0.0]);
-            let path = a.path_length_m.get(&u.id).copied().unwrap_or(0.0);
-            let cycles = status.map_or(0, |s| s.patrol_cycles_done);
-            UavResult::new(
-                u,
-                status.map(|s| s.mode),
-                position,
-                ground_m,
-                (cycles, path),
-            )
-        })
-        .collect();
-    let all_completed = if recovers {
-        uavs.iter().all(|u| u.landed)
-    } else {
-        uavs.iter().all(|u| u.cycles_done >= 1)
-    };
+    let files = read_counters(counters, &mut notes);
+    external.extend(gcs_reports(&files));
+    let a = analyze(&read.messages, scenario, external);
     let mut messages: BTreeMap<String, TopicCount> = BTreeMap::new();
     let recorded = record::topic_counts(&read.messages);
     crate::sim::add_recorded_counts(&mut messages, &recorded);
-    let files = read_counters(counters, &mut notes);
-    add_sender_counts(&mut messages, &files, &mut notes);
+    add_sender_counts(&mut messages, &files);
     let mut topics = crate::summary::recorded_topics(&recorded);
     add_sender_topic_counts(&mut topics, &files);
     // The recorder must hold what the senders sent: say so when it does not.
@@ -77,12 +51,7 @@ pub fn verdict_from_recording(
         kind: "run".into(),
         seed,
         duration_s: a.end_s,
-        all_completed,
-        uavs,
-        min_separation_m: a.separation.min().cloned(),
-        safe_distance_m: scenario.params.safe_distance_m,
-        violations: a.separation.violations(),
-        min_obstacle_clearance_m: a.min_obstacle_clearance_m,
+        judgement: a.judgement,
         messages,
         topics,
         gcs_phase: read_json(&counters.join("gcs.json"))
@@ -90,6 +59,28 @@ pub fn verdict_from_recording(
             .unwrap_or_else(|| "unknown".into()),
         notes,
     })
+}
+
+/// The GCS's reports (a UAV lost, a command not followed), as events.
+fn gcs_reports(files: &[(String, serde_json::Value)]) -> Vec<judge::Event> {
+    let Some((_, gcs)) = files.iter().find(|(name, _)| name == "gcs.json") else {
+        return Vec::new();
+    };
+    gcs["reports"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|r| {
+            let t = r["t_s"].as_f64().unwrap_or(f64::NAN);
+            let id = r["id"].as_u64().and_then(|id| u32::try_from(id).ok());
+            let what = r["what"].as_str().unwrap_or("?");
+            let detail = match id {
+                Some(id) => format!("GCS: UAV {id} {what}"),
+                None => format!("GCS: {what}"),
+            };
+            judge::Event::new(judge::EventKind::GcsReport, id, (t, t), detail)
+        })
+        .collect()
 }
 
 fn read_json(path: &Path) -> Option<serde_json::Value> {
@@ -138,11 +129,10 @@ fn add_sender_topic_counts(
     }
 }
 
-/// What the senders say they sent, per kind; the GCS's reports become notes.
+/// What the senders say they sent, per kind.
 fn add_sender_counts(
     messages: &mut BTreeMap<String, TopicCount>,
     files: &[(String, serde_json::Value)],
-    notes: &mut Vec<String>,
 ) {
     for (name, v) in files {
         let mut add = |kind: &str, field: &str, value: &serde_json::Value| {
@@ -180,14 +170,6 @@ fn add_sender_counts(
             add("air_delivery", "sent", &v["air"]["reports"]);
         } else if name == "gcs.json" {
             add("gcs_command", "sent", &v["commands_sent"]);
-            for r in v["reports"].as_array().into_iter().flatten() {
-                notes.push(format!(
-                    "GCS at t = {:.1} s: UAV {} {}",
-                    r["t_s"].as_f64().unwrap_or(f64::NAN),
-                    r["id"],
-                    r["what"].as_str().unwrap_or("?")
-                ));
-            }
         }
     }
 }
@@ -196,9 +178,9 @@ fn add_sender_counts(
 mod tests {
     use super::*;
 
-    /// The GCS's reports of UAVs that ignore a command reach the summary's notes.
+    /// The GCS's reports of UAVs that ignore a command become events of the verdict.
     #[test]
-    fn gcs_reports_become_notes() {
+    fn gcs_reports_become_events() {
         let dir = std::env::temp_dir().join(format!("hil-verdict-{}", std::process::id()));
         fs::create_dir_all(&dir).unwrap();
         let gcs = serde_json::json!({
@@ -208,12 +190,16 @@ mod tests {
         fs::write(dir.join("gcs.json"), gcs.to_string()).unwrap();
         let (mut messages, mut notes) = (BTreeMap::new(), Vec::new());
         let files = read_counters(&dir, &mut notes);
-        add_sender_counts(&mut messages, &files, &mut notes);
+        add_sender_counts(&mut messages, &files);
+        let events = gcs_reports(&files);
         fs::remove_dir_all(&dir).unwrap();
         assert_eq!(messages["gcs_command"].sent, 3);
+        assert_eq!(events.len(), 1);
+        assert_eq!(events[0].uav, Some(113));
+        assert_eq!(events[0].kind, judge::EventKind::GcsReport);
         assert_eq!(
-            notes,
-            ["GCS at t = 41.2 s: UAV 113 did not follow the Launch command"]
+            events[0].detail,
+            "GCS: UAV 113 did not follow the Launch command"
         );
     }
 }

@@ -5,7 +5,8 @@
 //! scenario's seed, and every map is ordered, so the same scenario and seed give the same run,
 //! byte for byte. Every datagram is really sealed and verified, so the recording holds the bytes
 //! a real run would send. Deliveries that fall between two sampling instants are handed over at
-//! the next instant (the payload acts on samples anyway).
+//! the next instant (the payload acts on samples anyway). The plant, the air and the commands'
+//! one-period latency are the `hil plant` process's, step for step: [`world::World`].
 
 mod node;
 mod output;
@@ -17,13 +18,11 @@ use proto::{Key, Message, Signer};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use scenario::Scenario;
-use world::DelayQueue;
+use world::{DelayQueue, World};
 
-use crate::GROUND_HEIGHT_M;
-use crate::models::{air_config, plant_config};
-use crate::separation::SeparationTracker;
+use crate::judging::JudgeSink;
 use crate::sink::{Recorded, Sink};
-use crate::summary::{Summary, TopicCount, UavResult};
+use crate::summary::{Summary, TopicCount};
 use node::{Node, Routed};
 pub use output::{
     add_recorded_counts, key_from_seed, kind_of_topic, simulate_to_dir, write_summary,
@@ -41,12 +40,10 @@ pub struct SimOptions {
     pub key: Option<Key>,
 }
 
-/// A datagram in flight.
-enum InFlight {
-    /// A heartbeat copy the air delivers to one UAV.
-    Radio { to: u32, bytes: Vec<u8> },
+/// A datagram on the GCS link (not part of the mesh model).
+enum GcsLink {
     /// A GCS command to one UAV.
-    Gcs { to: u32, bytes: Vec<u8> },
+    Command { to: u32, bytes: Vec<u8> },
     /// A status report to the GCS.
     Status { bytes: Vec<u8> },
 }
@@ -57,15 +54,10 @@ const GCS_LATENCY_S: f64 = 0.005;
 /// Runs `scenario` to its end and returns the verdict; everything seen goes to `sink`.
 pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) -> Result<Summary> {
     let seed = options.seed.unwrap_or(scenario.seed);
-    let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
-    let mut plant = world::Plant::new(plant_config(scenario, seed)).context("plant model")?;
-    let mut air = world::Air::new(air_config(scenario, seed), &ids).context("air model")?;
+    let mut world: World<Vec<u8>> = crate::models::world(scenario, seed)?;
     let mut gcs_rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6763_7300);
     let mut nodes: BTreeMap<u32, Node> = BTreeMap::new();
     for u in &scenario.uavs {
-        plant
-            .add_uav(u.id, [u.start[0], u.start[1], 0.0])
-            .with_context(|| format!("UAV {}", u.id))?;
         nodes.insert(u.id, Node::new(u, &scenario.params, options.key.clone())?);
     }
     let mut timeline = gcs::Timeline::new(
@@ -75,28 +67,30 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
     );
     let mut gcs_signer = Signer::new(GCS_ID, options.key.clone());
     let mut gcs_verifier = proto::Verifier::new(options.key.clone(), Default::default());
-    let mut queue: DelayQueue<InFlight> = DelayQueue::new();
-    let p = &scenario.params;
-    let mut separation =
-        SeparationTracker::new(p.safe_distance_m, p.max_height_diff_m, GROUND_HEIGHT_M);
-    let clearance_probe = crate::models::obstacles(scenario)?;
-    let mut min_clearance: Option<f64> = None;
+    let mut gcs_link: DelayQueue<GcsLink> = DelayQueue::new();
+    let judge = judge::Judge::new(crate::models::judge_config(scenario));
+    let mut sink = JudgeSink::new(judge, sink);
     let mut counts: BTreeMap<String, TopicCount> = BTreeMap::new();
     let loss = scenario.network.loss;
 
     loop {
-        let t = plant.t_s();
+        let t = world.t_s();
         let now_us = (t * 1e6).round() as u64 + 1;
 
-        // 1. Datagrams due now.
-        while let Some((_, item)) = queue.pop_due(t) {
+        // 1. Datagrams due now: the air's copies, then the GCS link.
+        for (to, bytes) in world.take_due() {
+            if let Some(node) = nodes.get_mut(&to) {
+                node.receive(t, now_us, &bytes, &mut sink, &mut counts);
+            }
+        }
+        while let Some((_, item)) = gcs_link.pop_due(t) {
             match item {
-                InFlight::Radio { to, bytes } | InFlight::Gcs { to, bytes } => {
+                GcsLink::Command { to, bytes } => {
                     if let Some(node) = nodes.get_mut(&to) {
-                        node.receive(t, now_us, &bytes, sink, &mut counts);
+                        node.receive(t, now_us, &bytes, &mut sink, &mut counts);
                     }
                 }
-                InFlight::Status { bytes } => match gcs_verifier.open(now_us, &bytes) {
+                GcsLink::Status { bytes } => match gcs_verifier.open(now_us, &bytes) {
                     Ok((header, Message::Status(status))) => {
                         timeline.handle_status(t, header.sender, &status)
                     }
@@ -117,9 +111,9 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
         }
 
         // 2. The plant publishes, the payloads react.
-        let mut positions = Vec::with_capacity(nodes.len());
         for (&id, node) in nodes.iter_mut() {
-            let Some(state) = plant.reported_state(id) else {
+            let (Some(state), Some(truth)) = (world.reported_state(id), world.true_state(id))
+            else {
                 continue;
             };
             let sample = proto::plant_to_uav::StateSample {
@@ -134,54 +128,40 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                     sample: &sample,
                 },
             );
+            let truth = proto::plant_to_recorder::TruthSample {
+                t_s: t,
+                position: truth.position,
+                velocity: truth.velocity,
+            };
+            sink.record(t, Recorded::Truth { id, sample: &truth });
             counts.entry("state".into()).or_default().sent += 1;
-            let routed = node.step(t, now_us, sample, sink, &mut counts);
+            let routed = node.step(t, now_us, sample, &mut sink, &mut counts);
             for r in routed {
                 match r {
                     Routed::Command(v) => {
-                        plant.set_command(id, v).ok();
+                        world.submit_command(id, v, t).ok();
                     }
                     Routed::Heartbeat(bytes) => {
-                        let fates = air.route(t, id, &|j| plant.true_state(j).map(|s| s.position));
+                        let fates = world.route(id, &bytes, &|_| true);
                         let reports = fates.len() as u64;
                         let c = counts.entry("heartbeat".into()).or_default();
                         for (to, fate) in fates {
-                            let report = node::air_report(t, id, to, &bytes, &fate);
                             match fate {
-                                world::Fate::Deliver { latency_s } => {
-                                    c.delivered += 1;
-                                    queue.push(
-                                        t + latency_s,
-                                        InFlight::Radio {
-                                            to,
-                                            bytes: bytes.clone(),
-                                        },
-                                    );
-                                }
+                                world::Fate::Deliver { .. } => c.delivered += 1,
                                 world::Fate::Drop(_) => c.dropped += 1,
                             }
+                            let report = node::air_report(t, id, to, &bytes, &fate);
                             sink.record(t, Recorded::Air(&report));
                         }
                         counts.entry("air_delivery".into()).or_default().sent += reports;
                     }
                     Routed::Status(bytes) => {
                         counts.entry("status".into()).or_default().delivered += 1;
-                        queue.push(t + GCS_LATENCY_S, InFlight::Status { bytes });
-                    }
-                }
-            }
-            if let Some(s) = plant.true_state(id) {
-                positions.push((id, s.position));
-                if s.position[2] > 0.2 {
-                    let c =
-                        clearance_probe.clearance(glam::DVec2::new(s.position[0], s.position[1]));
-                    if c.is_finite() {
-                        min_clearance = Some(min_clearance.map_or(c, |m: f64| m.min(c)));
+                        gcs_link.push(t + GCS_LATENCY_S, GcsLink::Status { bytes });
                     }
                 }
             }
         }
-        separation.observe(t, &positions);
 
         // 3. The GCS.
         timeline.handle_timeout(t);
@@ -204,9 +184,9 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                     continue;
                 }
                 c.delivered += 1;
-                queue.push(
+                gcs_link.push(
                     t + GCS_LATENCY_S,
-                    InFlight::Gcs {
+                    GcsLink::Command {
                         to,
                         bytes: bytes.clone(),
                     },
@@ -220,66 +200,23 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
         let done = timeline.phase() == gcs::Phase::Done
             || (!gcs::recovers(scenario) && nodes.values().all(Node::mission_done));
         if done || t >= scenario.duration_s {
-            return Ok(summarize(
-                scenario,
+            // Each payload's state as it is at the end, as its next status would say.
+            for (&id, node) in &nodes {
+                sink.judge.status(t, id, &node.payload.status());
+            }
+            let judge = sink.into_judge();
+            return Ok(Summary {
+                scenario: scenario.name.clone(),
+                kind: "sim".into(),
                 seed,
-                t,
-                &nodes,
-                &plant,
-                &timeline,
-                &separation,
-                min_clearance,
-                counts,
-            ));
+                duration_s: t,
+                judgement: judge.finish(t),
+                messages: counts,
+                topics: BTreeMap::new(),
+                gcs_phase: format!("{:?}", timeline.phase()),
+                notes: Vec::new(),
+            });
         }
-        plant.step();
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn summarize(
-    scenario: &Scenario,
-    seed: u64,
-    t: f64,
-    nodes: &BTreeMap<u32, Node>,
-    plant: &world::Plant,
-    timeline: &gcs::Timeline,
-    separation: &SeparationTracker,
-    min_obstacle_clearance_m: Option<f64>,
-    messages: BTreeMap<String, TopicCount>,
-) -> Summary {
-    let recovers = gcs::recovers(scenario);
-    let uavs: Vec<UavResult> = scenario
-        .uavs
-        .iter()
-        .map(|u| {
-            let node = &nodes[&u.id];
-            let position = plant.true_state(u.id).map_or([0.0; 3], |s| s.position);
-            let mode = Some(node.payload.mode());
-            // The plant's true state: no GPS noise to allow for.
-            let flown = (node.cycles_done(), node.path_length_m);
-            UavResult::new(u, mode, position, GROUND_HEIGHT_M, flown)
-        })
-        .collect();
-    let all_completed = if recovers {
-        uavs.iter().all(|u| u.landed)
-    } else {
-        nodes.values().all(Node::mission_done)
-    };
-    Summary {
-        scenario: scenario.name.clone(),
-        kind: "sim".into(),
-        seed,
-        duration_s: t,
-        all_completed,
-        uavs,
-        min_separation_m: separation.min().cloned(),
-        safe_distance_m: scenario.params.safe_distance_m,
-        violations: separation.violations(),
-        min_obstacle_clearance_m,
-        messages,
-        topics: BTreeMap::new(),
-        gcs_phase: format!("{:?}", timeline.phase()),
-        notes: Vec::new(),
+        world.step();
     }
 }

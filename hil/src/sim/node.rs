@@ -27,9 +27,6 @@ pub struct Node {
     pub payload: Payload,
     signer: Signer,
     verifier: Verifier,
-    last_position: Option<[f64; 3]>,
-    /// Horizontal distance flown (m).
-    pub path_length_m: f64,
 }
 
 impl Node {
@@ -43,8 +40,6 @@ impl Node {
             payload: Payload::new(config).with_context(|| format!("payload of UAV {}", u.id))?,
             signer: Signer::new(u.id, key.clone()),
             verifier: Verifier::new(key, Default::default()),
-            last_position: None,
-            path_length_m: 0.0,
         })
     }
 
@@ -101,11 +96,6 @@ impl Node {
         sink: &mut dyn Sink,
         counts: &mut BTreeMap<String, TopicCount>,
     ) -> Vec<Routed> {
-        if let Some(last) = self.last_position {
-            self.path_length_m +=
-                (sample.position[0] - last[0]).hypot(sample.position[1] - last[1]);
-        }
-        self.last_position = Some(sample.position);
         let id = self.payload.id();
         self.payload.handle_state(t, sample);
         self.payload.handle_timeout(t);

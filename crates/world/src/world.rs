@@ -1,0 +1,236 @@
+//! One step of the simulated world, the same for the `hil plant` process and for `hil sim`: the
+//! motion model, the velocity commands with their latency, and the air's routing of heartbeats.
+//!
+//! The order of one sampling instant `t` is:
+//! 1. the copies the air delivers at `t` are handed out ([`World::take_due`]);
+//! 2. the states of `t` go to the payloads, which answer with velocity commands
+//!    ([`World::submit_command`]) and heartbeats ([`World::route`], routed at `t` with the true
+//!    positions of `t`);
+//! 3. [`World::step`] moves every UAV to `t + T` with the commands in effect, and only then do the
+//!    commands submitted since the last step take effect.
+//!
+//! So a command decided on the sample of `t` flies from `t + T`: the **command latency is one
+//! sampling period**, which is what a real HIL link has (the plant process takes the commands that
+//! arrived while it waited for its next step) and what `hil sim` reproduces exactly. A command
+//! that reaches the plant process later than its next step flies one period later still; the
+//! plant process counts those (see [`World::submit_command`]'s `decided_at_s`).
+
+use std::collections::BTreeMap;
+
+use crate::air::{Air, AirConfig, Fate};
+use crate::delay_queue::DelayQueue;
+use crate::error::{AddUavError, AirConfigError, CommandError, PlantConfigError};
+use crate::plant::{Plant, PlantConfig, UavState};
+
+/// Why a [`World`] could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum WorldError {
+    /// The plant settings.
+    #[error("plant model: {0}")]
+    Plant(#[from] PlantConfigError),
+    /// The radio settings.
+    #[error("air model: {0}")]
+    Air(#[from] AirConfigError),
+    /// A UAV.
+    #[error("{0}")]
+    Uav(#[from] AddUavError),
+}
+
+/// The plant, the air and the commands waiting for the next step. `B` is what travels on the air
+/// (the datagram bytes).
+#[derive(Debug)]
+pub struct World<B> {
+    plant: Plant,
+    air: Air,
+    copies: DelayQueue<(u32, B)>,
+    pending: BTreeMap<u32, [f64; 3]>,
+    late_commands: u64,
+}
+
+impl<B: Clone> World<B> {
+    /// A world with `uavs` (id, launch point on the ground) at t = 0.
+    pub fn new(
+        plant: PlantConfig,
+        air: AirConfig,
+        uavs: &[(u32, [f64; 2])],
+    ) -> Result<Self, WorldError> {
+        let ids: Vec<u32> = uavs.iter().map(|(id, _)| *id).collect();
+        let mut world = Self {
+            plant: Plant::new(plant)?,
+            air: Air::new(air, &ids)?,
+            copies: DelayQueue::new(),
+            pending: BTreeMap::new(),
+            late_commands: 0,
+        };
+        for &(id, [x, y]) in uavs {
+            world.plant.add_uav(id, [x, y, 0.0])?;
+        }
+        Ok(world)
+    }
+
+    /// Sim time of the current instant (s).
+    pub fn t_s(&self) -> f64 {
+        self.plant.t_s()
+    }
+
+    /// Steps taken so far.
+    pub fn step_index(&self) -> u64 {
+        self.plant.step_index()
+    }
+
+    /// The sampling period T (s).
+    pub fn sample_period_s(&self) -> f64 {
+        self.plant.config().sample_period_s
+    }
+
+    /// The UAVs, by id.
+    pub fn ids(&self) -> impl Iterator<Item = u32> + '_ {
+        self.plant.ids()
+    }
+
+    /// The state a UAV is given (GPS noise included).
+    pub fn reported_state(&self, id: u32) -> Option<UavState> {
+        self.plant.reported_state(id)
+    }
+
+    /// The true state of a UAV.
+    pub fn true_state(&self, id: u32) -> Option<UavState> {
+        self.plant.true_state(id)
+    }
+
+    /// The command a UAV flies with now.
+    pub fn command(&self, id: u32) -> Option<[f64; 3]> {
+        self.plant.command(id)
+    }
+
+    /// A velocity command of UAV `id`, decided on the sample of `decided_at_s`; it takes effect
+    /// after the next [`World::step`]. A command decided before the previous instant missed its
+    /// step (a late payload or link) and is counted in [`World::late_commands`].
+    pub fn submit_command(
+        &mut self,
+        id: u32,
+        velocity: [f64; 3],
+        decided_at_s: f64,
+    ) -> Result<(), CommandError> {
+        if !self.plant.contains(id) {
+            return Err(CommandError::UnknownUav(id));
+        }
+        if !velocity.iter().all(|v| v.is_finite()) {
+            return Err(CommandError::NonFiniteCommand { id, velocity });
+        }
+        let period = self.sample_period_s();
+        if decided_at_s < self.t_s() - 0.5 * period {
+            self.late_commands += 1;
+        }
+        self.pending.insert(id, velocity);
+        Ok(())
+    }
+
+    /// Makes UAV `id` hold (zero velocity) from now on, pending commands forgotten: the plant's
+    /// answer to a payload that fell silent.
+    pub fn hold(&mut self, id: u32) {
+        self.pending.remove(&id);
+        self.plant.set_command(id, [0.0; 3]).ok();
+    }
+
+    /// Commands that missed the step they were meant for.
+    pub fn late_commands(&self) -> u64 {
+        self.late_commands
+    }
+
+    /// Routes a heartbeat of `from` sent at this instant: the fate of each receiver's copy, with
+    /// the delivered ones queued for [`World::take_due`] when `addressable` says the copy can
+    /// reach that receiver (the plant process does not know a receiver's address before it has
+    /// heard from it; `hil sim` always does).
+    pub fn route(
+        &mut self,
+        from: u32,
+        bytes: &B,
+        addressable: &dyn Fn(u32) -> bool,
+    ) -> Vec<(u32, Fate)> {
+        let t = self.t_s();
+        let plant = &self.plant;
+        let fates = self
+            .air
+            .route(t, from, &|j| plant.true_state(j).map(|s| s.position));
+        for (to, fate) in &fates {
+            if let Fate::Deliver { latency_s } = fate
+                && addressable(*to)
+            {
+                self.copies.push(t + latency_s, (*to, bytes.clone()));
+            }
+        }
+        fates
+    }
+
+    /// Every copy due by now, in (delivery time, sending) order.
+    pub fn take_due(&mut self) -> Vec<(u32, B)> {
+        let t = self.t_s();
+        self.copies.drain_due(t).map(|(_, c)| c).collect()
+    }
+
+    /// Moves every UAV by one period with the commands in effect; then the commands submitted
+    /// since the last step take effect.
+    pub fn step(&mut self) {
+        self.plant.step();
+        for (id, v) in std::mem::take(&mut self.pending) {
+            // Checked when submitted.
+            self.plant.set_command(id, v).ok();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn world() -> World<u8> {
+        let air = AirConfig {
+            latency_ms: 50.0,
+            ..AirConfig::default()
+        };
+        World::new(
+            PlantConfig::default(),
+            air,
+            &[(1, [0.0, 0.0]), (2, [50.0, 0.0])],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_command_flies_one_period_after_its_sample() {
+        let mut w = world();
+        w.submit_command(1, [1.0, 0.0, 0.0], 0.0).unwrap();
+        w.step(); // 0 → T with the old (zero) command
+        assert_eq!(w.true_state(1).unwrap().position[0], 0.0);
+        w.step(); // T → 2T with the new one
+        assert!((w.true_state(1).unwrap().position[0] - 0.1).abs() < 1e-12);
+        assert_eq!(w.late_commands(), 0);
+    }
+
+    #[test]
+    fn late_commands_are_counted_and_hold_forgets_pending() {
+        let mut w = world();
+        for _ in 0..10 {
+            w.step();
+        }
+        w.submit_command(1, [1.0, 0.0, 0.0], 0.9).unwrap();
+        assert_eq!(w.late_commands(), 1);
+        w.hold(1);
+        w.step();
+        w.step();
+        assert_eq!(w.command(1), Some([0.0; 3]));
+        assert!(w.submit_command(9, [0.0; 3], 1.0).is_err());
+        assert!(w.submit_command(1, [f64::NAN, 0.0, 0.0], 1.0).is_err());
+    }
+
+    #[test]
+    fn heartbeats_are_delivered_after_their_latency() {
+        let mut w = world();
+        let fates = w.route(1, &7, &|_| true);
+        assert_eq!(fates.len(), 1);
+        assert!(w.take_due().is_empty());
+        w.step();
+        assert_eq!(w.take_due(), vec![(2, 7)]);
+    }
+}
