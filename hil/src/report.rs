@@ -44,6 +44,8 @@ fn try_write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) -> an
             title: &title,
             tracks: &tracks,
             obstacles: &obstacles,
+            obstacle_violations: &[],
+            obstacle_clearance_m: None,
         },
         &out.join("flight_paths.png"),
         &out.join("flight_paths.svg"),

@@ -2,7 +2,11 @@
 //!
 //! - [`flight_paths`]: the horizontal paths of every UAV (one colour each, legend with the ids),
 //!   stars at the launch points, circles at the waypoints, obstacles filled light grey, equal axis
-//!   scaling (Figure 23).
+//!   scaling (Figure 23). Any number of UAVs, one included; a single point or a straight line still
+//!   gets an area of at least [`MIN_EXTENT_M`] across. Obstacle violations
+//!   ([`ObstacleViolationMark`]) are red marks labelled "<id>: <clearance> m" (a red X, or a filled
+//!   red disc where the UAV was inside); [`FlightPlot::obstacle_clearance_m`] adds a dashed
+//!   clearance outline around circle obstacles.
 //! - [`separation`]: the horizontal distance of every pair over time with the safe distance as a red
 //!   dashed line; the closest pair and every pair that went below the safe distance are drawn thick
 //!   and labelled (Figure 24).
@@ -12,7 +16,7 @@
 //! needed. Non-finite points are skipped; nothing here panics on bad input.
 //!
 //! ```no_run
-//! use plots::{FlightPlot, Obstacle2d, Track, flight_paths};
+//! use plots::{FlightPlot, Obstacle2d, ObstacleViolationMark, Track, flight_paths};
 //! use std::path::Path;
 //!
 //! let tracks = [Track {
@@ -22,7 +26,20 @@
 //!     waypoints: vec![[-200.0, 0.0], [200.0, 0.0]],
 //! }];
 //! let obstacles = [Obstacle2d::Circle { center: [0.0, 30.0], radius_m: 20.0 }];
-//! let plot = FlightPlot { title: "crossing patrol", tracks: &tracks, obstacles: &obstacles };
+//! // UAV 113 passes 10 m from the circle where 15 m are required.
+//! let violations = [ObstacleViolationMark {
+//!     id: 113,
+//!     at: [0.0, 0.0],
+//!     clearance_m: 10.0,
+//!     inside: false,
+//! }];
+//! let plot = FlightPlot {
+//!     title: "crossing patrol",
+//!     tracks: &tracks,
+//!     obstacles: &obstacles,
+//!     obstacle_violations: &violations,
+//!     obstacle_clearance_m: Some(15.0),
+//! };
 //! flight_paths(&plot, Path::new("out/paths.png"), Path::new("out/paths.svg"))?;
 //! # Ok::<(), plots::PlotError>(())
 //! ```
@@ -40,6 +57,10 @@ use std::path::{Path, PathBuf};
 
 /// Pixel size of the PNGs (and the SVG canvas).
 pub const SIZE: (u32, u32) = (1200, 900);
+
+/// The flight-path plot spans at least this many metres along each axis, so a single point, a
+/// hover or a straight line along one axis still gets a readable, equally scaled area.
+pub const MIN_EXTENT_M: f64 = 40.0;
 
 /// Separation curves are clipped at this height unless [`SeparationPlot::y_max_m`] says otherwise,
 /// so the close approaches, not the far-apart phases, fill the plot.
@@ -88,15 +109,34 @@ pub struct SeparationSeries {
     pub points: Vec<(f64, f64)>,
 }
 
+/// Where a UAV came closer to an obstacle than the required clearance (or went inside it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObstacleViolationMark {
+    /// UAV id, shown in the label.
+    pub id: u32,
+    /// Where it happened, `[x east, y north]` in metres (typically the closest approach).
+    pub at: [f64; 2],
+    /// Distance to the obstacle's edge in metres there (negative inside), shown in the label.
+    pub clearance_m: f64,
+    /// Whether the UAV was inside the obstacle: drawn as a filled red disc instead of a red X.
+    pub inside: bool,
+}
+
 /// Input of [`flight_paths`] (Figure 23).
 #[derive(Debug, Clone, Copy)]
 pub struct FlightPlot<'a> {
     /// Title above the plot.
     pub title: &'a str,
-    /// One track per UAV.
+    /// One track per UAV (any number, one included).
     pub tracks: &'a [Track],
     /// Static obstacles, filled light grey.
     pub obstacles: &'a [Obstacle2d],
+    /// Obstacle violations, marked in red and labelled "<id>: <clearance> m" (one mark per
+    /// violation is meant, e.g. at its closest approach; marks at non-finite points are skipped).
+    pub obstacle_violations: &'a [ObstacleViolationMark],
+    /// Required clearance around obstacles: when set (finite and positive), every circle obstacle
+    /// gets a thin dashed grey outline at that distance. Polygons get none.
+    pub obstacle_clearance_m: Option<f64>,
 }
 
 /// Input of [`separation`] (Figure 24).
@@ -141,7 +181,8 @@ pub enum PlotError {
     /// The embedded font could not be loaded (a broken build, not bad input).
     #[error("the embedded font could not be registered")]
     Font,
-    /// There is nothing to draw: no finite point at all in the input.
+    /// There is nothing to draw: no track, obstacle or violation at all ([`flight_paths`]), or no
+    /// finite sample in any series ([`separation`]).
     #[error("nothing to plot: {0}")]
     Empty(&'static str),
 }

@@ -198,3 +198,12 @@ pub(crate) fn tick_formatter(span: f64) -> impl Fn(&f64) -> String {
         }
     }
 }
+
+/// `15` rather than `15.0`, but `15.5` kept.
+pub(crate) fn short(v: f64) -> String {
+    if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
+}

@@ -3,8 +3,8 @@
 use crate::downsample::{clip_y, downsample};
 use crate::render::usable;
 use crate::render::{
-    FONT, Figure, colour, draw_err, padded, render, ring, split_at_reversals, tick_formatter,
-    titled,
+    FONT, Figure, colour, draw_err, padded, render, ring, short, split_at_reversals,
+    tick_formatter, titled,
 };
 use crate::{
     DEFAULT_SEPARATION_CLIP_M, MAX_POINTS_PER_SERIES, PlotError, Rendered, SeparationPlot,
@@ -302,13 +302,4 @@ impl Separation<'_> {
 fn lighten(c: RGBColor, f: f64) -> RGBColor {
     let l = |v: u8| (f64::from(v) + (255.0 - f64::from(v)) * f).round() as u8;
     RGBColor(l(c.0), l(c.1), l(c.2))
-}
-
-/// `15` rather than `15.0`, but `15.5` kept.
-fn short(v: f64) -> String {
-    if v.fract() == 0.0 {
-        format!("{v:.0}")
-    } else {
-        format!("{v:.1}")
-    }
 }

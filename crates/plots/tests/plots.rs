@@ -3,11 +3,16 @@
 mod common;
 mod support;
 
-use plots::{FlightPlot, Obstacle2d, PlotError, SeparationPlot, SeparationSeries, Track};
-use support::{Image, TempDir, check_svg, has_text, has_text_starting, has_y_tick};
+use plots::{
+    FlightPlot, Obstacle2d, ObstacleViolationMark, PlotError, SeparationPlot, SeparationSeries,
+    Track,
+};
+use support::{Image, TempDir, check_svg, has_text, has_text_starting, has_y_tick, y_tick_span};
 
 const OBSTACLE_GREY: (u8, u8, u8) = (211, 211, 211);
 const SAFE_RED: (u8, u8, u8) = (230, 0, 0);
+/// The obstacle violation marks' red (the same as the separation plot's safe line).
+const VIOLATION_RED: (u8, u8, u8) = (230, 0, 0);
 
 #[test]
 fn flight_paths_of_the_crossing() {
@@ -17,6 +22,8 @@ fn flight_paths_of_the_crossing() {
         title: "crossing",
         tracks: &tracks,
         obstacles: &obstacles,
+        obstacle_violations: &[],
+        obstacle_clearance_m: None,
     };
     let (png, svg) = (dir.0.join("paths.png"), dir.0.join("paths.svg"));
     plots::flight_paths(&plot, &png, &svg).unwrap();
@@ -176,11 +183,14 @@ fn empty_input_is_an_error_not_a_panic() {
         title: "",
         tracks: &[],
         obstacles: &[],
+        obstacle_violations: &[],
+        obstacle_clearance_m: Some(10.0),
     };
     assert!(matches!(
         plots::render_flight_paths(&none),
         Err(PlotError::Empty(_))
     ));
+    // A track without a single finite position is still a UAV of the run: empty axes and its id.
     let nan = [Track {
         id: 1,
         points: vec![[f64::NAN, 0.0]; 3],
@@ -191,15 +201,44 @@ fn empty_input_is_an_error_not_a_panic() {
         center: [0.0, 0.0],
         radius_m: f64::NAN,
     }];
+    for obstacles in [&bad_obstacle[..], &[]] {
+        let plot = FlightPlot {
+            title: "",
+            tracks: &nan,
+            obstacles,
+            obstacle_violations: &[],
+            obstacle_clearance_m: None,
+        };
+        let r = plots::render_flight_paths(&plot).unwrap();
+        check_svg(&r.svg);
+        Image::load(&r.png);
+        assert!(has_text(&r.svg, "UAV 1"));
+        assert!(y_tick_span(&r.svg) >= plots::MIN_EXTENT_M * 0.75);
+    }
+    // Obstacles alone, even unplottable ones, or violations alone: still a plot.
     let plot = FlightPlot {
         title: "",
-        tracks: &nan,
+        tracks: &[],
         obstacles: &bad_obstacle,
+        obstacle_violations: &[],
+        obstacle_clearance_m: None,
     };
-    assert!(matches!(
-        plots::render_flight_paths(&plot),
-        Err(PlotError::Empty(_))
-    ));
+    check_svg(&plots::render_flight_paths(&plot).unwrap().svg);
+    let marks = [ObstacleViolationMark {
+        id: 4,
+        at: [1.0, 2.0],
+        clearance_m: 3.0,
+        inside: false,
+    }];
+    let plot = FlightPlot {
+        title: "",
+        tracks: &[],
+        obstacles: &[],
+        obstacle_violations: &marks,
+        obstacle_clearance_m: None,
+    };
+    let svg = plots::render_flight_paths(&plot).unwrap().svg;
+    assert!(has_text(&svg, "4: 3.0 m"));
 
     let sep = SeparationPlot {
         title: "",
@@ -268,6 +307,8 @@ fn non_finite_points_are_skipped() {
         title: "nan",
         tracks: &tracks,
         obstacles: &obstacles,
+        obstacle_violations: &[],
+        obstacle_clearance_m: None,
     })
     .unwrap();
     check_svg(&r.svg);
@@ -329,6 +370,8 @@ fn unwritable_path_is_an_io_error_with_the_path() {
         title: "",
         tracks: &tracks,
         obstacles: &obstacles,
+        obstacle_violations: &[],
+        obstacle_clearance_m: None,
     };
     let missing =
         std::env::temp_dir().join(format!("plots-test-{}-missing/dir", std::process::id()));
@@ -415,6 +458,8 @@ fn huge_coordinates_do_not_panic() {
         title: "",
         tracks: &tracks,
         obstacles: &[],
+        obstacle_violations: &[],
+        obstacle_clearance_m: None,
     };
     let _ = plots::render_flight_paths(&plot);
     let series = [SeparationSeries {
@@ -454,6 +499,8 @@ fn a_big_swarm_legend_ends_with_a_summary_row() {
         title: "40 UAVs",
         tracks: &tracks,
         obstacles: &[],
+        obstacle_violations: &[],
+        obstacle_clearance_m: None,
     };
     let r = plots::render_flight_paths(&plot).unwrap();
     check_svg(&r.svg);
@@ -467,4 +514,308 @@ fn a_big_swarm_legend_ends_with_a_summary_row() {
         !has_text(&r.svg, "obstacle"),
         "no obstacle row without obstacles"
     );
+}
+
+fn one_track(points: Vec<[f64; 2]>, launch: [f64; 2], waypoints: Vec<[f64; 2]>) -> [Track; 1] {
+    [Track {
+        id: 113,
+        points,
+        launch,
+        waypoints,
+    }]
+}
+
+fn flight(tracks: &[Track]) -> plots::Rendered {
+    let plot = FlightPlot {
+        title: "one UAV",
+        tracks,
+        obstacles: &[],
+        obstacle_violations: &[],
+        obstacle_clearance_m: None,
+    };
+    plots::render_flight_paths(&plot).unwrap()
+}
+
+#[test]
+fn one_uav_plots() {
+    let dir = TempDir::new("one-uav");
+    // A straight east-west line: zero extent north, and no waypoints.
+    let tracks = one_track(
+        (0..=100).map(|i| [i as f64 * 4.0, 50.0]).collect(),
+        [-20.0, 50.0],
+        vec![],
+    );
+    let plot = FlightPlot {
+        title: "one UAV",
+        tracks: &tracks,
+        obstacles: &[],
+        obstacle_violations: &[],
+        obstacle_clearance_m: None,
+    };
+    let (png, svg) = (dir.0.join("one.png"), dir.0.join("one.svg"));
+    plots::flight_paths(&plot, &png, &svg).unwrap();
+    let img = Image::load(&std::fs::read(&png).unwrap());
+    // Left of the legend column.
+    let (n, bb) = img.find((31, 119, 180), 0, img.w - 220, 0, img.h);
+    assert!(n > 500, "the path is drawn ({n} px)");
+    // Equal scaling: 420 m east by 0 m north is a flat line, not a box.
+    assert!(bb[3] - bb[2] < 30, "the line is flat: {bb:?}");
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    check_svg(&svg);
+    assert!(has_text(&svg, "UAV 113") && !has_text(&svg, "+ 1 more"));
+    assert!(
+        y_tick_span(&svg) > 100.0,
+        "the north axis is scaled like the east one"
+    );
+
+    // A north-south line, with waypoints.
+    let tracks = one_track(
+        vec![[7.0, -100.0], [7.0, 100.0]],
+        [7.0, -100.0],
+        vec![[7.0, 100.0]],
+    );
+    let r = flight(&tracks);
+    check_svg(&r.svg);
+    Image::load(&r.png);
+}
+
+#[test]
+fn a_single_point_plots() {
+    for (points, launch) in [
+        (vec![[5.0, 5.0]], [5.0, 5.0]),
+        (vec![[5.0, 5.0]; 50], [f64::NAN, 0.0]),
+        (vec![], [-3.0, 12.0]),
+        // Far from the origin: the span must not vanish in rounding.
+        (vec![[4.0e8, -7.0e8]], [4.0e8, -7.0e8]),
+    ] {
+        let tracks = one_track(points, launch, vec![]);
+        let r = flight(&tracks);
+        check_svg(&r.svg);
+        assert!(has_text(&r.svg, "UAV 113"));
+        let span = y_tick_span(&r.svg);
+        assert!(
+            (plots::MIN_EXTENT_M * 0.75..=plots::MIN_EXTENT_M * 1.5).contains(&span),
+            "y ticks span {span} m around {launch:?}"
+        );
+        let img = Image::load(&r.png);
+        assert!(
+            img.find((31, 119, 180), 0, img.w, 0, img.h).0 > 20,
+            "marker drawn"
+        );
+    }
+}
+
+fn crossing_with(
+    violations: &[ObstacleViolationMark],
+    clearance: Option<f64>,
+) -> (plots::Rendered, Image) {
+    let (tracks, obstacles) = (common::tracks(), common::obstacles());
+    let plot = FlightPlot {
+        title: "crossing",
+        tracks: &tracks,
+        obstacles: &obstacles,
+        obstacle_violations: violations,
+        obstacle_clearance_m: clearance,
+    };
+    let r = plots::render_flight_paths(&plot).unwrap();
+    check_svg(&r.svg);
+    let img = Image::load(&r.png);
+    (r, img)
+}
+
+#[test]
+fn obstacle_violations_are_marked_and_labelled() {
+    // The crossing's circle obstacle is centred on (120, 120) with a radius of 25 m; UAV 25600
+    // flies east along y = 80 (15 m from its edge) and UAV 107 north along x = 40.
+    let marks = [
+        ObstacleViolationMark {
+            id: 113,
+            at: [120.0, 120.0],
+            clearance_m: -12.34,
+            inside: true,
+        },
+        ObstacleViolationMark {
+            id: 25600,
+            at: [120.0, 80.0],
+            clearance_m: 15.0,
+            inside: false,
+        },
+    ];
+    let (plain, plain_img) = crossing_with(&[], None);
+    let (marked, img) = crossing_with(&marks, Some(20.0));
+
+    for label in [
+        "113: -12.3 m",
+        "25600: 15.0 m",
+        "obstacle violation",
+        "inside obstacle",
+        "clearance 20 m",
+    ] {
+        assert!(has_text(&marked.svg, label), "SVG has {label:?}");
+        assert!(
+            !has_text(&plain.svg, label),
+            "no {label:?} without violations"
+        );
+    }
+    // The dashed clearance outline (grey #787878) only when asked for.
+    assert!(marked.svg.contains("#787878") && !plain.svg.contains("#787878"));
+
+    assert_eq!(
+        plain_img
+            .find(VIOLATION_RED, 0, plain_img.w, 0, plain_img.h)
+            .0,
+        0,
+        "no red without violations"
+    );
+    // The obstacle circle's centre in pixels, from its grey fill on the plain plot.
+    let (_, bb) = plain_img.find(
+        OBSTACLE_GREY,
+        plain_img.w / 2,
+        plain_img.w - 220,
+        60,
+        plain_img.h / 2,
+    );
+    let (cx, cy) = ((bb[0] + bb[1]) / 2, (bb[2] + bb[3]) / 2);
+    let r = (bb[1] - bb[0]) / 2; // 25 m in pixels
+    let (n, red) = img.find(VIOLATION_RED, cx - 15, cx + 16, cy - 15, cy + 16);
+    assert!(n > 200, "filled red disc at the centre ({n} px)");
+    assert!(
+        red[0].abs_diff(cx) <= 12 && red[1].abs_diff(cx) <= 12,
+        "disc centred: {red:?} vs ({cx}, {cy})"
+    );
+    // The X 40 m below the centre (1.6 radii), on the UAV's path.
+    let y = cy + r * 8 / 5;
+    let (n, _) = img.find(VIOLATION_RED, cx - 16, cx + 17, y - 16, y + 17);
+    assert!(n > 40, "red X at the close approach ({n} px)");
+    // Nothing red far from the two marks.
+    let (total, _) = img.find(VIOLATION_RED, 0, img.w, 0, img.h);
+    let legend = img.find(VIOLATION_RED, img.w - 200, img.w, 0, img.h).0;
+    let near = img.find(VIOLATION_RED, cx - 16, cx + 17, cy - 16, y + 17).0;
+    assert_eq!(
+        total,
+        near + legend,
+        "red only at the marks and in the legend"
+    );
+    assert!(legend > 40, "legend marks drawn");
+}
+
+#[test]
+fn only_inside_marks_are_called_obstacle_violations() {
+    let marks = [ObstacleViolationMark {
+        id: 9,
+        at: [120.0, 120.0],
+        clearance_m: -0.5,
+        inside: true,
+    }];
+    let (r, _) = crossing_with(&marks, None);
+    assert!(has_text(&r.svg, "obstacle violation") && !has_text(&r.svg, "inside obstacle"));
+    assert!(has_text(&r.svg, "9: -0.5 m"));
+    assert!(!has_text_starting(&r.svg, "clearance"));
+}
+
+#[test]
+fn bad_violation_inputs_do_not_panic() {
+    let nan = f64::NAN;
+    let inf = f64::INFINITY;
+    let mark = |at: [f64; 2], clearance_m: f64, inside: bool| ObstacleViolationMark {
+        id: 77,
+        at,
+        clearance_m,
+        inside,
+    };
+    let marks = [
+        mark([nan, 0.0], 1.0, false),
+        mark([0.0, inf], 1.0, true),
+        mark([-inf, inf], nan, true),
+        mark([1e300, 0.0], 1.0, false),
+        mark([10.0, 10.0], nan, false),
+        mark([20.0, 10.0], inf, true),
+        mark([30.0, 10.0], -inf, false),
+        mark([40.0, 10.0], 1e300, false),
+        mark([50.0, 10.0], -0.0, true),
+    ];
+    let tracks = one_track(vec![[0.0, 0.0], [50.0, 10.0]], [0.0, 0.0], vec![]);
+    let obstacles = [
+        Obstacle2d::Circle {
+            center: [25.0, 30.0],
+            radius_m: 5.0,
+        },
+        Obstacle2d::Circle {
+            center: [9.0e8, 0.0],
+            radius_m: 9.0e8,
+        },
+        Obstacle2d::Circle {
+            center: [0.0, 0.0],
+            radius_m: nan,
+        },
+        Obstacle2d::Polygon {
+            vertices: vec![[0.0, 40.0], [10.0, 40.0], [5.0, 50.0]],
+        },
+    ];
+    let clearances = [
+        None,
+        Some(nan),
+        Some(inf),
+        Some(-inf),
+        Some(-5.0),
+        Some(0.0),
+        Some(1e300),
+        Some(9.0e8),
+        Some(3.0),
+    ];
+    let cases = clearances
+        .iter()
+        .map(|&c| (&marks[..], &obstacles[..], c))
+        .chain([
+            (&marks[..1], &[][..], Some(3.0)),
+            (&marks[..], &[][..], Some(3.0)),
+        ]);
+    for (marks, obstacles, clearance) in cases {
+        let plot = FlightPlot {
+            title: "bad",
+            tracks: &tracks,
+            obstacles,
+            obstacle_violations: marks,
+            obstacle_clearance_m: clearance,
+        };
+        let r = plots::render_flight_paths(&plot).unwrap();
+        check_svg(&r.svg);
+        Image::load(&r.png);
+        // A mark without a finite clearance is labelled with its id alone.
+        if marks.len() > 1 {
+            assert!(has_text(&r.svg, "77"), "{clearance:?}");
+        }
+    }
+    // Marks only, none of them plottable: axes around the origin.
+    let plot = FlightPlot {
+        title: "",
+        tracks: &[],
+        obstacles: &[],
+        obstacle_violations: &marks[..3],
+        obstacle_clearance_m: Some(nan),
+    };
+    check_svg(&plots::render_flight_paths(&plot).unwrap().svg);
+}
+
+#[test]
+fn many_violations_get_a_bounded_number_of_labels() {
+    let marks: Vec<ObstacleViolationMark> = (0..500)
+        .map(|i| ObstacleViolationMark {
+            id: 5000 + i,
+            at: [
+                (i % 25) as f64 * 16.0 - 200.0,
+                (i / 25) as f64 * 20.0 - 200.0,
+            ],
+            clearance_m: i as f64 * 0.1 - 20.0,
+            inside: i % 3 == 0,
+        })
+        .collect();
+    let (r, _) = crossing_with(&marks, Some(10.0));
+    let labels = marks
+        .iter()
+        .filter(|m| has_text_starting(&r.svg, &format!("{}: ", m.id)))
+        .count();
+    assert!((1..=12).contains(&labels), "{labels} labels");
+    // The worst one is always labelled.
+    assert!(has_text(&r.svg, "5000: -20.0 m"));
 }

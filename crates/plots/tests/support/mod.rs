@@ -124,3 +124,24 @@ pub fn has_y_tick(svg: &str, s: &str) -> bool {
 pub fn has_text_starting(svg: &str, s: &str) -> bool {
     texts(svg).iter().any(|t| t.starts_with(s))
 }
+
+/// Highest minus lowest y-axis tick value (0 with fewer than two numeric ticks).
+pub fn y_tick_span(svg: &str) -> f64 {
+    let ticks: Vec<f64> = svg
+        .split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let (open, close) = (t.find('>')?, t.find("</text>")?);
+            if !t[..open].contains("text-anchor=\"end\"") {
+                return None;
+            }
+            t[open + 1..close].trim().parse().ok()
+        })
+        .collect();
+    let (lo, hi) = ticks
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
+            (a.0.min(v), a.1.max(v))
+        });
+    if ticks.len() < 2 { 0.0 } else { hi - lo }
+}
