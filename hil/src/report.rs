@@ -38,14 +38,25 @@ fn try_write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) -> an
             },
         })
         .collect();
+    let marks: Vec<plots::ObstacleViolationMark> = a
+        .judgement
+        .obstacle_violations
+        .iter()
+        .map(|o| plots::ObstacleViolationMark {
+            id: o.uav,
+            at: o.at,
+            clearance_m: o.min_clearance_m,
+            inside: o.inside,
+        })
+        .collect();
     let title = format!("{}: flight paths", scenario.name);
     plots::flight_paths(
         &plots::FlightPlot {
             title: &title,
             tracks: &tracks,
             obstacles: &obstacles,
-            obstacle_violations: &[],
-            obstacle_clearance_m: None,
+            obstacle_violations: &marks,
+            obstacle_clearance_m: Some(a.judgement.required_obstacle_clearance_m),
         },
         &out.join("flight_paths.png"),
         &out.join("flight_paths.svg"),
@@ -58,6 +69,10 @@ fn try_write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) -> an
             points: points.clone(),
         })
         .collect();
+    if series.is_empty() {
+        // One UAV, or none ever airborne at a common height: no pair to plot.
+        return Ok(());
+    }
     let title = format!("{}: horizontal separation of every pair", scenario.name);
     plots::separation(
         &plots::SeparationPlot {

@@ -200,9 +200,10 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
         let done = timeline.phase() == gcs::Phase::Done
             || (!gcs::recovers(scenario) && nodes.values().all(Node::mission_done));
         if done || t >= scenario.duration_s {
-            // Each payload's state as it is at the end, as its next status would say.
-            for (&id, node) in &nodes {
-                sink.judge.status(t, id, &node.payload.status());
+            // Each payload's state as it is at the end, in the recording too.
+            for node in nodes.values_mut() {
+                node.report_status(t, now_us, &mut sink);
+                counts.entry("status".into()).or_default().sent += 1;
             }
             let judge = sink.into_judge();
             return Ok(Summary {

@@ -171,6 +171,26 @@ impl Node {
     }
 }
 
+impl Node {
+    /// A status report now, recorded (the run's last word from this UAV: what the judge and a
+    /// replay of the recording see as its final state).
+    pub fn report_status(&mut self, t: f64, now_us: u64, sink: &mut dyn Sink) {
+        let id = self.payload.id();
+        let status = self.payload.status();
+        match self.signer.seal(now_us, &Message::Status(status)) {
+            Ok(bytes) => sink.record(
+                t,
+                Recorded::Status {
+                    id,
+                    status: &status,
+                    bytes: &bytes,
+                },
+            ),
+            Err(e) => tracing::error!(id, error = %e, "status not sealed"),
+        }
+    }
+}
+
 /// The air's report of one heartbeat copy, for the recorder.
 pub fn air_report(t_s: f64, from: u32, to: u32, bytes: &[u8], fate: &world::Fate) -> AirReport {
     let seq = proto::decode(bytes).map_or(0, |(h, _)| h.seq);
