@@ -214,4 +214,11 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
             "JSON messages Python could not parse"
         );
     }
+    // The same scenario in `hil sim`: one plant step and one judge, so the two agree.
+    let sim_out = common::out_dir("crossing-sim");
+    common::assert_run_agrees_with_sim(
+        &s,
+        &common::sim_summary(scenario::DEFAULT_SCENARIO, &sim_out),
+    );
+    let _ = std::fs::remove_dir_all(&sim_out);
 }

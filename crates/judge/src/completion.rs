@@ -25,6 +25,8 @@ pub struct UavVerdict {
     pub finished_at_s: Option<f64>,
     /// Horizontal distance flown, on ground truth (m).
     pub path_length_m: f64,
+    /// Of that, what it flew until it finished (m): what two runs of one scenario compare.
+    pub path_to_finish_m: Option<f64>,
     /// Horizontal distance of its final true position from its launch point (m).
     pub distance_from_launch_m: f64,
     /// Never heard, went silent for good, or its payload died.
@@ -44,6 +46,7 @@ pub struct UavProgress {
     last_status: Option<UavStatus>,
     failsafe_since: Option<f64>,
     finished_at_s: Option<f64>,
+    path_to_finish_m: Option<f64>,
 }
 
 impl UavProgress {
@@ -57,6 +60,7 @@ impl UavProgress {
             last_status: None,
             failsafe_since: None,
             finished_at_s: None,
+            path_to_finish_m: None,
         }
     }
 
@@ -90,6 +94,7 @@ impl UavProgress {
         };
         if done && self.finished_at_s.is_none() {
             self.finished_at_s = Some(t_s);
+            self.path_to_finish_m = Some(self.path_length_m);
         }
         self.last_status = Some(*s);
     }
@@ -150,6 +155,7 @@ impl UavProgress {
             completed,
             finished_at_s: self.finished_at_s.filter(|_| completed),
             path_length_m: self.path_length_m,
+            path_to_finish_m: self.path_to_finish_m.filter(|_| completed),
             distance_from_launch_m: from_launch,
             lost,
             reason,

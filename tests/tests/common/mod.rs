@@ -506,3 +506,54 @@ pub fn pid_of(procs: &serde_json::Value, name: &str) -> i32 {
 pub fn latest_log_time_s(messages: &[record::RecordedMessage]) -> f64 {
     messages.iter().map(|m| m.log_time_ns).max().unwrap_or(0) as f64 / 1e9
 }
+
+/// `hil sim SCENARIO --out OUT` with the same binary, and its summary.
+pub fn sim_summary(scenario: &str, out: &Path) -> serde_json::Value {
+    let b = bins();
+    let status = Command::new(&b.hil)
+        .args(["sim", scenario, "--out"])
+        .arg(out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .expect("running hil sim");
+    assert!(
+        status.code().is_some(),
+        "hil sim {scenario} crashed: {status}"
+    );
+    summary(out)
+}
+
+/// The two drivers fly one plant step and one judge, so a real run and the simulation of the
+/// same scenario agree within what the OS's scheduling of real processes can change: the
+/// minimum separation within 3 m, each UAV's finish time within 15 % and its path up to then
+/// within 10 %.
+pub fn assert_run_agrees_with_sim(run: &serde_json::Value, sim: &serde_json::Value) {
+    let min = |s: &serde_json::Value| s["min_separation_m"]["horizontal"].as_f64().unwrap();
+    let (r, s) = (min(run), min(sim));
+    assert!(
+        (r - s).abs() <= 3.0,
+        "minimum separation: run {r:.1} m, sim {s:.1} m"
+    );
+    let uavs = |s: &serde_json::Value| s["uavs"].as_array().cloned().unwrap_or_default();
+    let (ru, su) = (uavs(run), uavs(sim));
+    assert_eq!(ru.len(), su.len());
+    for (a, b) in ru.iter().zip(&su) {
+        assert_eq!(a["id"], b["id"]);
+        let id = &a["id"];
+        let f = |u: &serde_json::Value, k: &str| {
+            u[k].as_f64()
+                .unwrap_or_else(|| panic!("UAV {id} has no {k}: {u:#}"))
+        };
+        let (ta, tb) = (f(a, "finished_at_s"), f(b, "finished_at_s"));
+        assert!(
+            (ta - tb).abs() <= 0.15 * tb,
+            "UAV {id} finished at {ta:.1} s in the run, {tb:.1} s in the sim"
+        );
+        let (pa, pb) = (f(a, "path_to_finish_m"), f(b, "path_to_finish_m"));
+        assert!(
+            (pa - pb).abs() <= 0.10 * pb,
+            "UAV {id} flew {pa:.0} m in the run, {pb:.0} m in the sim"
+        );
+    }
+}
