@@ -1,6 +1,7 @@
 //! What every swarm-hil process needs around its sans-IO core: UDP sockets made with `socket2`
-//! (unicast, multicast groups on an interface), the run's address layout, swarm key files and
-//! the clocks (wall clock for signing, sim-time estimate between plant samples).
+//! (unicast, multicast groups on an interface), the lossless TCP link to the recorder, the
+//! run's address layout, swarm key files and the clocks (wall clock for signing, sim-time
+//! estimate between plant samples).
 //!
 //! ```
 //! let layout = net::RunLayout::local(47_000);
@@ -10,9 +11,14 @@
 mod clock;
 mod keyfile;
 mod layout;
+mod recorder_link;
 mod udp;
 
 pub use crate::clock::{SimClock, wall_us};
 pub use crate::keyfile::{KeyFileError, generate_key, read_key, write_key};
 pub use crate::layout::RunLayout;
+pub use crate::recorder_link::{
+    CLOSE_WITHIN, ConnReport, EndClaims, LinkCounters, LinkEvent, MAX_CONNECTIONS, QUEUE_FRAMES,
+    RecorderLink, spawn_link_listener,
+};
 pub use crate::udp::{MAX_DATAGRAM, multicast_receiver, multicast_sender, spawn_receiver, unicast};
