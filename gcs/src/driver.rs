@@ -44,6 +44,9 @@ pub struct Args {
     /// Give up when sim time passes this (default: the scenario's duration).
     #[arg(long)]
     pub duration_s: Option<f64>,
+    /// The recorder: every command also goes over its lossless link.
+    #[arg(long)]
+    pub recorder: Option<SocketAddr>,
     /// Write the final counters and statuses as JSON here on exit.
     #[arg(long)]
     pub counters_out: Option<PathBuf>,
@@ -84,6 +87,7 @@ pub fn run(
         verifier: Verifier::new(key, Default::default()),
         downlink,
         group: args.downlink,
+        recorder: args.recorder.map(net::RecorderLink::connect).transpose()?,
         sent: 0,
     };
     let on_terminal = std::io::stdout().is_terminal();
@@ -134,6 +138,8 @@ pub fn run(
         }
     }
     let landed = gcs.timeline.all_landed();
+    // What went to the recorder is there before the counters say it was sent.
+    let recorder_link = gcs.recorder.as_mut().map(|l| l.close(net::CLOSE_WITHIN));
     if let Some(path) = &args.counters_out {
         let statuses: Vec<_> = gcs
             .timeline
@@ -147,6 +153,7 @@ pub fn run(
             "uavs": statuses,
             "lost": gcs.timeline.lost(),
             "reports": reports,
+            "recorder_link": recorder_link,
         });
         std::fs::write(path, serde_json::to_vec_pretty(&report)?)
             .with_context(|| format!("writing {}", path.display()))?;
@@ -174,6 +181,7 @@ struct Gcs {
     verifier: Verifier,
     downlink: UdpSocket,
     group: SocketAddrV4,
+    recorder: Option<net::RecorderLink>,
     sent: u64,
 }
 
@@ -202,6 +210,9 @@ impl Gcs {
             self.sent += 1;
             if let Err(e) = self.downlink.send_to(&bytes, SocketAddr::V4(self.group)) {
                 tracing::warn!(error = %e, "command not sent");
+            }
+            if let Some(link) = &self.recorder {
+                link.send(&bytes);
             }
         }
         Ok(())

@@ -10,7 +10,8 @@ pub struct RunLayout {
     pub air: SocketAddr,
     /// The plant's UDP bridge for remote boards.
     pub bridge: SocketAddr,
-    /// The recorder's unicast socket (plant tap, air reports, decisions).
+    /// The recorder: TCP for the recorder links (plant tap, decisions, copies of what the
+    /// payloads and the GCS send), UDP for plain datagrams.
     pub recorder: SocketAddr,
     /// GCS → UAVs multicast group.
     pub downlink: SocketAddrV4,

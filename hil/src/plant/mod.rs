@@ -5,7 +5,7 @@
 mod air;
 
 use std::collections::BTreeMap;
-use std::net::{SocketAddr, UdpSocket};
+use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 use std::sync::mpsc::channel;
@@ -119,10 +119,8 @@ pub fn run(args: PlantArgs) -> Result<()> {
     net::spawn_receiver("air", air_socket.try_clone()?, air_tx, |bytes, src| {
         (bytes, src)
     })?;
-    let tap_socket = net::unicast(SocketAddr::from(([0, 0, 0, 0], 0)))?;
     let mut tap = Tap {
-        socket: tap_socket,
-        to: args.recorder,
+        link: args.recorder.map(net::RecorderLink::connect).transpose()?,
         signers: ids
             .iter()
             .map(|&id| (id, Signer::new(id, key.clone())))
@@ -199,9 +197,13 @@ pub fn run(args: PlantArgs) -> Result<()> {
     );
     counters.tapped = tap.sent;
     counters.air = air.counters;
-    tracing::info!(?counters, "plant stopping");
+    // Everything tapped reaches the recorder before the counters say it was sent.
+    let link = tap.link.as_mut().map(|l| l.close(net::CLOSE_WITHIN));
+    tracing::info!(?counters, ?link, "plant stopping");
     if let Some(path) = &args.counters_out {
-        std::fs::write(path, serde_json::to_vec_pretty(&counters)?)
+        let mut json = serde_json::to_value(&counters)?;
+        json["recorder_link"] = serde_json::to_value(link)?;
+        std::fs::write(path, serde_json::to_vec_pretty(&json)?)
             .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(())
@@ -261,10 +263,10 @@ fn drain_commands(
     }
 }
 
-/// Copies to the recorder, signed as the UAV they concern (states, commands) or as the air.
+/// Copies to the recorder over its lossless link, signed as the UAV they concern (states,
+/// commands) or as the air.
 struct Tap {
-    socket: UdpSocket,
-    to: Option<SocketAddr>,
+    link: Option<net::RecorderLink>,
     signers: BTreeMap<u32, Signer>,
     air_signer: Signer,
     sent: u64,
@@ -272,7 +274,7 @@ struct Tap {
 
 impl Tap {
     fn send(&mut self, msg: &Message, uav: Option<u32>) {
-        let Some(to) = self.to else { return };
+        let Some(link) = &self.link else { return };
         let signer = match uav.and_then(|id| self.signers.get_mut(&id)) {
             Some(s) => s,
             None => &mut self.air_signer,
@@ -280,9 +282,7 @@ impl Tap {
         match signer.seal(net::wall_us(), msg) {
             Ok(bytes) => {
                 self.sent += 1;
-                if let Err(e) = self.socket.send_to(&bytes, to) {
-                    tracing::warn!(error = %e, "tap to the recorder failed");
-                }
+                link.send(&bytes);
             }
             Err(e) => tracing::warn!(error = %e, "tap: could not seal"),
         }

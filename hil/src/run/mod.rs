@@ -3,6 +3,7 @@
 //! GCS is done or the scenario's time runs out, then the verdict from the recording.
 
 mod children;
+mod link_notes;
 mod progress;
 mod verdict;
 
@@ -198,7 +199,13 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
             &logs,
         )?);
     }
-    let mut gcs_args = vec![scenario_arg.clone(), "--speed".into(), speed.clone()];
+    let mut gcs_args = vec![
+        scenario_arg.clone(),
+        "--speed".into(),
+        speed.clone(),
+        "--recorder".into(),
+        layout.recorder.to_string(),
+    ];
     gcs_args.extend(group_args.iter().cloned());
     gcs_args.extend(common_key.iter().cloned());
     gcs_args.extend(counters_arg("gcs"));
@@ -347,9 +354,11 @@ fn write_processes(
 }
 
 /// Stops everything: payloads and GCS first, then the plant, the recorder last (so it records
-/// what the others sent until the end).
+/// what the others sent until the end). The recorder gets longer: it drains its links' backlog
+/// (bounded by its own drain deadline) before it finishes the file.
 fn shut_down(procs: &mut [Proc]) {
     let grace = Duration::from_secs(5);
+    let recorder_grace = Duration::from_secs(60);
     for stage in [&[Role::Gcs][..], &[Role::Plant][..], &[Role::Recorder][..]] {
         let in_stage = |p: &Proc| match p.role {
             Role::Payload(_) => stage.contains(&Role::Gcs),
@@ -359,7 +368,11 @@ fn shut_down(procs: &mut [Proc]) {
             p.terminate();
         }
         for p in procs.iter_mut().filter(|p| in_stage(p)) {
-            p.wait_or_kill(grace);
+            p.wait_or_kill(if p.role == Role::Recorder {
+                recorder_grace
+            } else {
+                grace
+            });
         }
     }
 }
@@ -392,7 +405,9 @@ fn free_base_port(interface: std::net::Ipv4Addr) -> Result<u16> {
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         let base = 20_000 + ((seed >> 33) % 8_000) as u16 * 5;
-        let free = (0..5).all(|i| std::net::UdpSocket::bind((interface, base + i)).is_ok());
+        let free = (0..5).all(|i| std::net::UdpSocket::bind((interface, base + i)).is_ok())
+            // The recorder's links: TCP on the recorder's port.
+            && std::net::TcpListener::bind(net::RunLayout::on(interface, base).recorder).is_ok();
         if free {
             return Ok(base);
         }

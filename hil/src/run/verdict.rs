@@ -67,6 +67,9 @@ pub fn verdict_from_recording(
             ));
         }
     }
+    if let Some(rec) = files.iter().find(|(n, _)| n == "recorder.json") {
+        notes.extend(super::link_notes::link_notes(&rec.1["links"]));
+    }
     for (reason, n) in &a.rejected {
         notes.push(format!(
             "{n} datagram(s) rejected by the recorder: {reason}"

@@ -60,7 +60,8 @@ pub struct FlyArgs {
     /// Address of the interface for the multicast groups and the radio socket.
     #[arg(long, default_value = "127.0.0.1")]
     pub interface: Ipv4Addr,
-    /// The recorder, for avoidance decisions (optional).
+    /// The recorder: its lossless link gets the avoidance decisions and copies of the own
+    /// heartbeats and statuses (optional).
     #[arg(long)]
     pub recorder: Option<SocketAddr>,
     /// Swarm key file (see `payload keygen`).

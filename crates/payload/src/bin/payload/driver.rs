@@ -86,7 +86,9 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
     while !stop.load(Ordering::Relaxed) {
         driver.turn()?;
     }
-    tracing::info!(counters = ?driver.core.counters(), "payload stopping");
+    // What went to the recorder is there before the counters say it was sent.
+    let recorder_link = driver.radio.close_recorder();
+    tracing::info!(counters = ?driver.core.counters(), ?recorder_link, "payload stopping");
     if let Some(path) = &args.counters_out {
         let counters = serde_json::json!({
             "id": id,
@@ -94,6 +96,7 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
             "decisions_sent": driver.decisions_sent,
             "rejected_by_kind": driver.rejected_by_kind,
             "link": format!("{:?}", driver.link.stats()),
+            "recorder_link": recorder_link,
         });
         std::fs::write(path, serde_json::to_vec_pretty(&counters)?)
             .with_context(|| format!("writing {}", path.display()))?;

@@ -1,5 +1,5 @@
-//! The payload's UDP sockets: the radio (mesh heartbeats), the GCS downlink, the uplink to the
-//! GCS and recorder. Receiving runs in one thread per socket that hands datagrams to the main
+//! The payload's sockets: the radio (mesh heartbeats), the GCS downlink, the uplink to the
+//! GCS, and the lossless link to the recorder. Receiving runs in one thread per socket that hands datagrams to the main
 //! loop, which handles them at its next wake-up (at the latest the next plant sample).
 
 use std::net::{SocketAddr, SocketAddrV4, UdpSocket};
@@ -23,7 +23,7 @@ pub struct Radio {
     mesh_dest: SocketAddr,
     uplink_socket: UdpSocket,
     uplink: SocketAddrV4,
-    recorder: Option<SocketAddr>,
+    recorder: Option<net::RecorderLink>,
 }
 
 impl Radio {
@@ -56,7 +56,7 @@ impl Radio {
                 mesh_dest,
                 uplink_socket,
                 uplink,
-                recorder: args.recorder,
+                recorder: args.recorder.map(net::RecorderLink::connect).transpose()?,
             },
             rx,
         ))
@@ -66,18 +66,30 @@ impl Radio {
     pub fn send_heartbeat(&self, bytes: &[u8]) {
         send(&self.mesh, bytes, self.mesh_dest);
         send(&self.uplink_socket, bytes, SocketAddr::V4(self.uplink));
+        self.to_recorder(bytes);
     }
 
     /// A status report to the GCS and the recorder.
     pub fn send_status(&self, bytes: &[u8]) {
         send(&self.uplink_socket, bytes, SocketAddr::V4(self.uplink));
+        self.to_recorder(bytes);
     }
 
     /// An avoidance decision trace to the recorder, if there is one.
     pub fn send_decision(&self, bytes: &[u8]) {
-        if let Some(r) = self.recorder {
-            send(&self.mesh, bytes, r);
+        self.to_recorder(bytes);
+    }
+
+    /// The recorder also hears the uplink group, but a UDP copy can be lost: the link's cannot.
+    fn to_recorder(&self, bytes: &[u8]) {
+        if let Some(link) = &self.recorder {
+            link.send(bytes);
         }
+    }
+
+    /// Flushes and closes the recorder link; its counters, if there is one.
+    pub fn close_recorder(&mut self) -> Option<net::LinkCounters> {
+        self.recorder.as_mut().map(|l| l.close(net::CLOSE_WITHIN))
     }
 }
 
