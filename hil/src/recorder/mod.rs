@@ -144,10 +144,9 @@ pub fn run(args: RecordArgs) -> Result<()> {
             sink.flush();
         }
     }
-    // What arrived before the end of the drain is still written.
-    while let Ok(inbound) = inbox.try_recv() {
-        decoder.handle(inbound, &mut sink);
-    }
+    // Left only when a drain deadline passed: counted, not written (the deadline bounds the
+    // recorder's stop, and `hil run` kills it after 60 s).
+    let unprocessed = inbox.try_iter().count();
     let drain_s = drain.map_or(0.0, |(began, _)| began.elapsed().as_secs_f64());
     let counts: BTreeMap<String, u64> = sink.counts().clone();
     let errors = sink.errors();
@@ -163,6 +162,7 @@ pub fn run(args: RecordArgs) -> Result<()> {
             "topics": counts,
             "links": decoder.links.report(),
             "drain_s": drain_s,
+            "unprocessed_at_drain_deadline": unprocessed,
         });
         std::fs::write(path, serde_json::to_vec_pretty(&report)?)
             .with_context(|| format!("writing {}", path.display()))?;

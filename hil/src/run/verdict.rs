@@ -69,6 +69,14 @@ pub fn verdict_from_recording(
     }
     if let Some(rec) = files.iter().find(|(n, _)| n == "recorder.json") {
         notes.extend(super::link_notes::link_notes(&rec.1["links"]));
+        if let Some(n) = rec.1["unprocessed_at_drain_deadline"]
+            .as_u64()
+            .filter(|n| *n > 0)
+        {
+            notes.push(format!(
+                "the recorder's drain deadline passed with {n} message(s) not yet written"
+            ));
+        }
     }
     for (reason, n) in &a.rejected {
         notes.push(format!(

@@ -226,10 +226,8 @@ impl Writer {
             }
             self.write_batch(deadline);
         }
-        if let Some(s) = self.stream.take() {
-            if let Ok(s) = s.into_inner() {
-                let _ = s.shutdown(Shutdown::Both);
-            }
+        if let Some(Ok(s)) = self.stream.take().map(BufWriter::into_inner) {
+            let _ = s.shutdown(Shutdown::Both);
         }
     }
 
@@ -291,7 +289,7 @@ impl Writer {
         let mut n = 0u32;
         while let Some(frame) = self.batch.front() {
             n = n.wrapping_add(1);
-            if n % 1024 == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
+            if n.is_multiple_of(1024) && deadline.is_some_and(|d| Instant::now() >= d) {
                 return;
             }
             if write_data(stream, frame).is_err() {
