@@ -34,17 +34,17 @@ fn a_killed_payload_is_reported_and_the_others_finish() {
     common::assert_run_left_nothing(&out);
     let s = common::summary(&out);
     assert_eq!(s["all_completed"], false, "{s:#}");
-    let notes: Vec<&str> = s["notes"]
+    let died = s["events"]
         .as_array()
-        .expect("notes")
+        .expect("events")
         .iter()
-        .filter_map(|n| n.as_str())
-        .collect();
+        .find(|e| e["kind"] == "payload_died" && e["uav"] == VICTIM)
+        .unwrap_or_else(|| panic!("no event names UAV {VICTIM}'s death: {:#}", s["events"]));
+    assert!(died["expected_by"].is_null(), "{died}");
     assert!(
-        notes
-            .iter()
-            .any(|n| n.contains(&format!("UAV {VICTIM}")) && n.contains("died")),
-        "no note names UAV {VICTIM}'s death: {notes:?}"
+        s["failures"].to_string().contains(&format!("UAV {VICTIM}")),
+        "the failures do not name UAV {VICTIM}: {:#}",
+        s["failures"]
     );
     for e in s["uavs"].as_array().expect("uavs") {
         if e["id"] == VICTIM {

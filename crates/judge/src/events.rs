@@ -160,7 +160,9 @@ impl EventLog {
     }
 
     /// Every event, open ones closed at `end_s`, explained by `scripted` where they can be.
-    pub fn finish(mut self, end_s: f64, config: &JudgeConfig) -> Vec<Event> {
+    /// What the payloads report from `shutdown_s` on (the plant has stopped stepping: the run is
+    /// being stopped) is not an event of the flight and is left out.
+    pub fn finish(mut self, end_s: f64, shutdown_s: f64, config: &JudgeConfig) -> Vec<Event> {
         for ((id, kind), start) in std::mem::take(&mut self.open) {
             self.events.push(Event::new(
                 kind,
@@ -185,6 +187,16 @@ impl EventLog {
                 ));
             }
         }
+        self.events.retain(|e| {
+            let reported = matches!(
+                e.kind,
+                EventKind::Failsafe
+                    | EventKind::PlantStale
+                    | EventKind::GcsSilent
+                    | EventKind::WentSilent
+            );
+            !(reported && e.t_start_s >= shutdown_s)
+        });
         self.events.extend(storms(&self.rejected_per_s, config));
         for e in &mut self.events {
             if e.expected_by.is_none() {
@@ -278,7 +290,7 @@ mod tests {
             };
             log.status(t as f64, 7, &status(mode));
         }
-        let events = log.clone().finish(10.0, &config);
+        let events = log.clone().finish(10.0, 10.0, &config);
         assert_eq!(events.len(), 1);
         assert_eq!((events[0].t_start_s, events[0].t_end_s), (3.0, 6.0));
         assert_eq!(events[0].expected_by, None);
@@ -288,7 +300,7 @@ mod tests {
             to_s: 4.0,
             what: "plant cut".into(),
         });
-        let events = log.finish(10.0, &config);
+        let events = log.finish(10.0, 10.0, &config);
         assert_eq!(events[0].expected_by.as_deref(), Some("plant cut"));
     }
 
@@ -302,7 +314,7 @@ mod tests {
                 log.status(t as f64, 2, &status(UavMode::Mission));
             }
         }
-        let events = log.finish(30.0, &config);
+        let events = log.finish(30.0, 30.0, &config);
         assert_eq!(events.len(), 1);
         assert_eq!(events[0].kind, EventKind::WentSilent);
         assert_eq!(events[0].uav, Some(2));
@@ -316,7 +328,7 @@ mod tests {
         for t in 10..15 {
             log.rejections(t as f64 + 0.2, 400);
         }
-        let events = log.finish(30.0, &config);
+        let events = log.finish(30.0, 30.0, &config);
         assert_eq!(events.len(), 1);
         assert_eq!(events[0].kind, EventKind::RejectStorm);
         assert_eq!((events[0].t_start_s, events[0].t_end_s), (10.0, 15.0));

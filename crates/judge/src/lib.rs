@@ -47,6 +47,10 @@ pub use geometry::Obstacle;
 pub use obstacles::{MinClearance, ObstacleEncounter, ObstacleTracker};
 pub use pairs::{Encounter, MinSeparation, PairTracker};
 
+/// Events the payloads report within this long of the plant's last step are taken for the
+/// run's stop (s of sim time).
+pub const SHUTDOWN_GUARD_S: f64 = 1.0;
+
 /// Everything the judge decided about a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Judgement {
@@ -93,6 +97,9 @@ impl Judgement {
     }
 }
 
+/// The positions of the UAVs at one instant, by id.
+type Positions = Vec<(u32, [f64; 3])>;
+
 /// Follows one run.
 #[derive(Clone, Debug)]
 pub struct Judge {
@@ -103,7 +110,9 @@ pub struct Judge {
     uavs: BTreeMap<u32, UavProgress>,
     judged_on: String,
     /// Truth samples of the current instant, gathered one UAV at a time.
-    instant: Option<(f64, Vec<(u32, [f64; 3])>)>,
+    instant: Option<(f64, Positions)>,
+    /// The last instant of ground truth: the plant's last step.
+    last_truth_s: Option<f64>,
 }
 
 impl Judge {
@@ -129,6 +138,7 @@ impl Judge {
             uavs,
             judged_on: "ground truth".into(),
             instant: None,
+            last_truth_s: None,
             config,
         }
     }
@@ -141,6 +151,7 @@ impl Judge {
 
     /// The true positions of every UAV at one instant, sorted by id.
     pub fn truth(&mut self, t_s: f64, positions: &[(u32, [f64; 3])]) {
+        self.last_truth_s = Some(self.last_truth_s.map_or(t_s, |l| l.max(t_s)));
         self.pairs.observe(t_s, positions);
         self.obstacles.observe(t_s, positions);
         for &(id, p) in positions {
@@ -203,7 +214,12 @@ impl Judge {
     pub fn finish(mut self, end_s: f64) -> Judgement {
         self.end_instant();
         let config = self.config;
-        let events = self.events.finish(end_s, &config);
+        // Once the plant has made its last step the run is being stopped: what the payloads
+        // report then (failsafe, a silent GCS) is the stop, not the flight.
+        let shutdown_s = self
+            .last_truth_s
+            .map_or(f64::INFINITY, |t| t - SHUTDOWN_GUARD_S);
+        let events = self.events.finish(end_s, shutdown_s, &config);
         let silent_for_good = |id: u32| {
             events
                 .iter()
