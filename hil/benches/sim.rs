@@ -35,6 +35,7 @@ fn real_time_factor(scenario: &scenario::Scenario) -> (f64, Duration) {
     let options = SimOptions {
         seed: None,
         key: Some(hil::sim::key_from_seed(1)),
+        ..Default::default()
     };
     let started = Instant::now();
     let summary = simulate(scenario, &options, &mut NullSink).expect("simulate");

@@ -118,6 +118,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let options = SimOptions {
                 seed: Some(seed),
                 key: Some(key),
+                ..Default::default()
             };
             let summary = crate::sim::simulate_to_dir(&scenario, &options, &out)?;
             print!("{}", summary.verdict());

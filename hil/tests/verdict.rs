@@ -15,6 +15,7 @@ fn options(seed: u64) -> SimOptions {
     SimOptions {
         seed: Some(seed),
         key: Some(key_from_seed(seed)),
+        ..Default::default()
     }
 }
 

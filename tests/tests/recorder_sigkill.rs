@@ -20,13 +20,17 @@ fn on_mission_in(path: &std::path::Path, ids: &[u32]) -> Option<f64> {
     let read = record::read_file(path).ok()?;
     let mut modes = std::collections::BTreeMap::new();
     for m in &read.messages {
-        if let Some(id) = ids.iter().find(|id| m.topic == record::topics::uav_status(id))
+        if let Some(id) = ids
+            .iter()
+            .find(|id| m.topic == record::topics::uav_status(id))
             && let Ok(s) = m.json::<proto::uav_to_gcs::UavStatus>()
         {
             modes.insert(*id, s.mode);
         }
     }
-    let all = ids.iter().all(|id| modes.get(id) == Some(&UavMode::Mission));
+    let all = ids
+        .iter()
+        .all(|id| modes.get(id) == Some(&UavMode::Mission));
     all.then(|| common::latest_log_time_s(&read.messages))
 }
 

@@ -33,6 +33,9 @@ pub struct UavVerdict {
     pub lost: bool,
     /// Why it did not finish (`None` when it did).
     pub reason: Option<String>,
+    /// The reason's class, for counting: `never_heard`, `lost`, `failsafe`, `landed_off_pad`,
+    /// `stalled` or `still_flying`.
+    pub reason_class: Option<String>,
 }
 
 /// One UAV followed through the run.
@@ -120,33 +123,12 @@ impl UavProgress {
             cycles_done >= 1
         };
         let lost = mode.is_none() || silent_since.is_some();
-        let reason = (!completed).then(|| {
-            let mode_name = mode.map_or("no mode".into(), |m| format!("{m:?}"));
-            if mode.is_none() {
-                "never heard from (no status)".to_string()
-            } else if let Some(t) = silent_since {
-                format!("lost: nothing heard from it after t = {t:.1} s")
-            } else if let Some(t) = self.failsafe_since {
-                format!("in failsafe since t = {t:.1} s")
-            } else if mode == Some(UavMode::Landed) {
-                format!(
-                    "landed {from_launch:.1} m from its launch point (tolerance {:.1} m)",
-                    config.landing_tolerance_m
-                )
-            } else if let Some((a, since)) = self.anchor
-                && end_s - since >= config.stall_after_s
-            {
-                format!(
-                    "stalled at ({:.0}, {:.0}) since t = {since:.1} s in {mode_name}",
-                    a[0], a[1]
-                )
-            } else {
-                format!(
-                    "still flying in {mode_name} at ({:.0}, {:.0}, {:.0}), {from_launch:.0} m from its launch point, when the run ended",
-                    p[0], p[1], p[2]
-                )
-            }
-        });
+        let (reason_class, reason) = if completed {
+            (None, None)
+        } else {
+            let (class, text) = self.why_not(end_s, mode, p, from_launch, silent_since, config);
+            (Some(class.to_string()), Some(text))
+        };
         UavVerdict {
             id: self.plan.id,
             final_mode: mode.map_or("never heard".into(), |m| format!("{m:?}")),
@@ -159,6 +141,50 @@ impl UavProgress {
             distance_from_launch_m: from_launch,
             lost,
             reason,
+            reason_class,
+        }
+    }
+
+    /// Why a UAV did not finish: the reason's class and a sentence.
+    fn why_not(
+        &self,
+        end_s: f64,
+        mode: Option<UavMode>,
+        p: [f64; 3],
+        from_launch: f64,
+        silent_since: Option<f64>,
+        config: &JudgeConfig,
+    ) -> (&'static str, String) {
+        let mode_name = mode.map_or("no mode".into(), |m| format!("{m:?}"));
+        if mode.is_none() {
+            ("never_heard", "never heard from (no status)".to_string())
+        } else if let Some(t) = silent_since {
+            (
+                "lost",
+                format!("lost: nothing heard from it after t = {t:.1} s"),
+            )
+        } else if let Some(t) = self.failsafe_since {
+            ("failsafe", format!("in failsafe since t = {t:.1} s"))
+        } else if mode == Some(UavMode::Landed) {
+            let text = format!(
+                "landed {from_launch:.1} m from its launch point (tolerance {:.1} m)",
+                config.landing_tolerance_m
+            );
+            ("landed_off_pad", text)
+        } else if let Some((a, since)) = self.anchor
+            && end_s - since >= config.stall_after_s
+        {
+            let text = format!(
+                "stalled at ({:.0}, {:.0}) since t = {since:.1} s in {mode_name}",
+                a[0], a[1]
+            );
+            ("stalled", text)
+        } else {
+            let text = format!(
+                "still flying in {mode_name} at ({:.0}, {:.0}, {:.0}), {from_launch:.0} m from its launch point, when the run ended",
+                p[0], p[1], p[2]
+            );
+            ("still_flying", text)
         }
     }
 }

@@ -52,6 +52,7 @@ pub fn verdict_from_recording(
             ));
         }
     }
+    notes.extend(plant_lateness(&files));
     for (reason, n) in &a.rejected {
         notes.push(format!(
             "{n} datagram(s) rejected by the recorder: {reason}"
@@ -69,6 +70,23 @@ pub fn verdict_from_recording(
             .and_then(|v| v["phase"].as_str().map(str::to_string))
             .unwrap_or_else(|| "unknown".into()),
         notes,
+    })
+}
+
+/// Whether the plant kept up with `--speed`: steps that started late and commands that missed
+/// their step mean the machine was too slow for this speed, and the run's flight may differ
+/// from `hil sim`'s.
+fn plant_lateness(files: &[(String, serde_json::Value)]) -> Option<String> {
+    let (_, plant) = files.iter().find(|(name, _)| name == "plant.json")?;
+    let steps = plant["steps"].as_u64().unwrap_or(0);
+    let late_steps = plant["late_steps"].as_u64().unwrap_or(0);
+    let commands = plant["commands_received"].as_u64().unwrap_or(0);
+    let late_commands = plant["late_commands"].as_u64().unwrap_or(0);
+    let share = |n: u64, of: u64| if of == 0 { 0.0 } else { n as f64 / of as f64 };
+    (share(late_steps, steps) > 0.01 || share(late_commands, commands) > 0.01).then(|| {
+        format!(
+            "the machine did not keep up with --speed: {late_steps} of {steps} plant steps started late and {late_commands} of {commands} velocity commands missed their step (a lower --speed flies closer to hil sim)"
+        )
     })
 }
 

@@ -12,8 +12,10 @@ mod node;
 mod output;
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use proto::{Key, Message, Signer};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -38,6 +40,8 @@ pub struct SimOptions {
     pub seed: Option<u64>,
     /// Swarm key: everything is signed and verified with it (`None`: unsigned, as `--no-key`).
     pub key: Option<Key>,
+    /// Once set, the simulation stops at its next step with an error (a campaign's Ctrl-C).
+    pub cancel: Option<Arc<AtomicBool>>,
 }
 
 /// A datagram on the GCS link (not part of the mesh model).
@@ -76,6 +80,13 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
     loop {
         let t = world.t_s();
         let now_us = (t * 1e6).round() as u64 + 1;
+        if options
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
+        {
+            bail!("cancelled at t = {t:.1} s");
+        }
 
         // 1. Datagrams due now: the air's copies, then the GCS link.
         for (to, bytes) in world.take_due() {
