@@ -115,11 +115,13 @@ fn config() -> RecorderConfig {
 
 const SCHEMA: JsonSchema = JsonSchema::ANY_OBJECT;
 
-/// One UAV for one hour: 10 Hz state, 4 Hz cmd, 1 Hz heartbeat (8 entries), 4 Hz decision,
-/// 7 air deliveries per heartbeat, and every datagram (state, cmd, heartbeat) raw on /net/raw.
+/// One UAV for one hour: 10 Hz state and 10 Hz ground truth beside it, 4 Hz cmd, 1 Hz
+/// heartbeat (8 entries), 4 Hz decision, 7 air deliveries per heartbeat, and every datagram
+/// (state, cmd, heartbeat) raw on /net/raw.
 fn uav_hour() -> (usize, u64) {
     let mut rng = Lcg(7);
     let mut rec = Recorder::new(Cursor::new(Vec::new()), config()).expect("recorder");
+    let truth = topics::plant_truth(113);
     let (st, cm, hb, de) = (
         topics::plant_state(113),
         topics::uav_cmd(113),
@@ -134,7 +136,9 @@ fn uav_hour() -> (usize, u64) {
             .expect("state");
         rec.write_raw(topics::NET_RAW, t, &datagram(&mut rng, 110))
             .expect("raw");
-        messages += 2;
+        rec.write_json(&truth, "swarm.TruthSample", &SCHEMA, t, &state(&mut rng, t))
+            .expect("truth");
+        messages += 3;
         if tick % 10 == 0 || tick % 10 == 3 || tick % 10 == 5 || tick % 10 == 8 {
             let cmd = Cmd {
                 id: 113,
