@@ -343,6 +343,9 @@ pub struct PlantOptions {
     pub lag_s: Option<f64>,
     /// Constant wind, [x, y, z] m/s.
     pub wind_mps: [f64; 3],
+    /// Gusts: stationary standard deviation of the horizontal wind fluctuation around
+    /// `wind_mps`, m/s (0: steady wind).
+    pub gust_mps: f64,
     /// Standard deviation of the GPS position noise, metres.
     pub gps_noise_m: f64,
 }

@@ -212,6 +212,7 @@ fn check_plant(c: &mut Checker, p: &PlantOptions, at: &FieldPath) {
     if !p.wind_mps.iter().all(|w| w.is_finite()) {
         c.fail(&at.key("wind_mps"), "components must be finite numbers");
     }
+    c.non_negative(&at.key("gust_mps"), p.gust_mps);
     c.non_negative(&at.key("gps_noise_m"), p.gps_noise_m);
 }
 

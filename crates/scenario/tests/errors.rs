@@ -562,3 +562,29 @@ fn uav_fields_are_checked() {
         "{errs:#?}"
     );
 }
+
+#[test]
+fn gusts_are_read_checked_and_written_back() {
+    let t = BASE.replace(
+        "safe_distance_m = 15.0",
+        "safe_distance_m = 15.0\n\n[plant]\ngust_mps = 1.5",
+    );
+    let s = parse("crossing.toml", &t).unwrap();
+    assert_eq!(s.plant.gust_mps, 1.5);
+    assert!(s.to_toml().contains("gust_mps = 1.5"));
+    assert_eq!(parse("copy.toml", &s.to_toml()).unwrap(), s);
+    // Absent: steady wind.
+    assert_eq!(parse("crossing.toml", BASE).unwrap().plant.gust_mps, 0.0);
+
+    let t = BASE.replace(
+        "safe_distance_m = 15.0",
+        "safe_distance_m = 15.0\n\n[plant]\ngust_mps = -1.0",
+    );
+    one(
+        &t,
+        value_at(&t, "gust_mps = -1.0", 0),
+        "plant.gust_mps",
+        "must be >= 0",
+        ErrorKind::Semantic,
+    );
+}

@@ -92,6 +92,7 @@ fn everything(topology: Topology) -> Scenario {
             accel_limit_mps2: Some(3.0),
             lag_s: Some(0.25),
             wind_mps: [1.0, -2.0, 0.0],
+            gust_mps: 0.75,
             gps_noise_m: 0.5,
         },
     }
