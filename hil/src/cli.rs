@@ -53,6 +53,10 @@ enum Command {
     Record(crate::recorder::RecordArgs),
     /// Diagnose a recording: who came too close, when, how close, and why (exit 1 on violations).
     Replay(crate::replay::ReplayArgs),
+    /// Campaigns: thousands of generated scenarios (random or a grid) with `hil sim`, on every
+    /// core or as shards of a batch engine, and one report of rates, failure classes and worst
+    /// cases.
+    Sweep(crate::sweep::SweepArgs),
     /// Write a new random swarm key (mode 0600) to FILE.
     Keygen {
         /// Where to write it; an existing file is never overwritten.
@@ -169,6 +173,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Replay(args) => Ok(crate::replay::run(args)),
+        Command::Sweep(args) => crate::sweep::main(args),
         Command::Keygen { file } => {
             let key = net::generate_key()?;
             net::write_key(&file, &key)?;

@@ -1,7 +1,7 @@
 //! swarm-hil's `hil` command: run the swarm as real processes (`hil run`), simulate it in one
 //! process in virtual time (`hil sim`), the plant and recorder processes (`hil plant`,
 //! `hil record`), scenario tools (`hil scenarios`, `hil scenario show`, `hil check`) and the
-//! diagnosis of recorded runs (`hil replay`).
+//! diagnosis of recorded runs (`hil replay`), and campaigns of generated scenarios (`hil sweep`).
 
 pub mod analysis;
 pub mod cli;
@@ -17,6 +17,7 @@ pub mod schemas;
 pub mod sim;
 pub mod sink;
 pub mod summary;
+pub mod sweep;
 
 use std::path::Path;
 use std::sync::Arc;

@@ -12,7 +12,7 @@ pub fn plant_config(scenario: &Scenario, seed: u64) -> world::PlantConfig {
         accel_limit_mps2: o.accel_limit_mps2,
         lag_time_constant_s: o.lag_s,
         wind_mps: o.wind_mps,
-        gust_sigma_mps: 0.0,
+        gust_sigma_mps: o.gust_mps,
         gps_noise_sigma_m: o.gps_noise_m,
         seed,
         ..world::PlantConfig::default()
@@ -112,6 +112,11 @@ pub fn judge_config(scenario: &Scenario) -> judge::JudgeConfig {
         .map(|u| judge::UavPlan {
             id: u.id,
             launch: u.start,
+            reach_m: u
+                .route
+                .iter()
+                .map(|w| (w[0] - u.start[0]).hypot(w[1] - u.start[1]))
+                .fold(0.0, f64::max),
         })
         .collect();
     c.scripted = scenario

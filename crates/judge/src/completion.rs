@@ -7,6 +7,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{JudgeConfig, UavPlan};
 
+/// A UAV this many times farther from its launch point than its route reaches (plus
+/// [`FLOWN_AWAY_SLACK_M`]) has flown away (a runaway, e.g. in wind).
+pub const FLOWN_AWAY_FACTOR: f64 = 2.0;
+/// See [`FLOWN_AWAY_FACTOR`] (m).
+pub const FLOWN_AWAY_SLACK_M: f64 = 100.0;
+
 /// The outcome of one UAV.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct UavVerdict {
@@ -34,7 +40,7 @@ pub struct UavVerdict {
     /// Why it did not finish (`None` when it did).
     pub reason: Option<String>,
     /// The reason's class, for counting: `never_heard`, `lost`, `failsafe`, `landed_off_pad`,
-    /// `stalled` or `still_flying`.
+    /// `flew_away`, `stalled` or `still_flying`.
     pub reason_class: Option<String>,
 }
 
@@ -171,6 +177,12 @@ impl UavProgress {
                 config.landing_tolerance_m
             );
             ("landed_off_pad", text)
+        } else if from_launch > FLOWN_AWAY_FACTOR * self.plan.reach_m + FLOWN_AWAY_SLACK_M {
+            let text = format!(
+                "flew away: {from_launch:.0} m from its launch point in {mode_name}, its route reaches only {:.0} m",
+                self.plan.reach_m
+            );
+            ("flew_away", text)
         } else if let Some((a, since)) = self.anchor
             && end_s - since >= config.stall_after_s
         {

@@ -12,6 +12,9 @@ pub struct UavPlan {
     pub id: u32,
     /// Launch (and landing) point `[x, y]`.
     pub launch: [f64; 2],
+    /// How far its farthest route point is from the launch point (m): a UAV much farther out
+    /// than that has flown away.
+    pub reach_m: f64,
 }
 
 /// A fault the scenario injects on purpose: events it explains are expected, not failures.

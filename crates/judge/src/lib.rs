@@ -19,7 +19,10 @@
 //! use judge::{Judge, JudgeConfig, UavPlan};
 //!
 //! let mut config = JudgeConfig::new(15.0, 10.0, 0.2);
-//! config.uavs = vec![UavPlan { id: 1, launch: [0.0, 0.0] }, UavPlan { id: 2, launch: [100.0, 0.0] }];
+//! config.uavs = vec![
+//!     UavPlan { id: 1, launch: [0.0, 0.0], reach_m: 200.0 },
+//!     UavPlan { id: 2, launch: [100.0, 0.0], reach_m: 200.0 },
+//! ];
 //! let mut judge = Judge::new(config);
 //! judge.truth(10.0, &[(1, [0.0, 0.0, 60.0]), (2, [12.0, 0.0, 60.0])]);
 //! let j = judge.finish(10.0);
