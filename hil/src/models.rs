@@ -10,7 +10,8 @@ pub fn plant_config(scenario: &Scenario, seed: u64) -> world::PlantConfig {
     world::PlantConfig {
         sample_period_s: 1.0 / scenario.params.sample_hz,
         accel_limit_mps2: o.accel_limit_mps2,
-        lag_time_constant_s: o.lag_s,
+        // A lag of 0 s is no lag (the plant model wants a positive time constant or none).
+        lag_time_constant_s: o.lag_s.filter(|&tau| tau > 0.0),
         wind_mps: o.wind_mps,
         gust_sigma_mps: o.gust_mps,
         gps_noise_sigma_m: o.gps_noise_m,

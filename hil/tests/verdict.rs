@@ -121,3 +121,12 @@ fn a_run_that_times_out_says_why_per_uav() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_zero_plant_lag_is_no_lag_not_a_crash() {
+    // Found by the random campaign: `lag_s = 0.0` passed `hil check`, then the plant refused it.
+    let mut s = scenario::builtin("paper-case3").unwrap();
+    s.plant.lag_s = Some(0.0);
+    let summary = hil::sim::simulate(&s, &options(1), &mut hil::sink::NullSink).unwrap();
+    assert!(summary.passed(), "{}", summary.verdict());
+}
