@@ -10,7 +10,24 @@ pub fn link_notes(links: &serde_json::Value) -> Vec<String> {
     for c in links["connections"].as_array().into_iter().flatten() {
         by_name.entry(name_of(c)).or_default().push(c);
     }
-    let mut notes: Vec<String> = by_name.iter().map(|(n, cs)| note(n, cs)).collect();
+    // One line for every link that recorded all it was given; one per link that did not.
+    let (mut senders, mut frames) = (0u64, 0u64);
+    let mut notes = Vec::new();
+    for (name, conns) in &by_name {
+        match note(name, conns) {
+            Ok(given) => {
+                senders += 1;
+                frames += given;
+            }
+            Err(problem) => notes.push(problem),
+        }
+    }
+    if senders > 0 {
+        notes.insert(
+            0,
+            format!("recorder links: {senders} sender(s) gave {frames} frames, all recorded"),
+        );
+    }
     if let Some(n) = links["refused"].as_u64().filter(|n| *n > 0) {
         notes.push(format!(
             "{n} recorder link(s) refused: too many connections"
@@ -34,7 +51,8 @@ fn name_of(c: &serde_json::Value) -> String {
     }
 }
 
-fn note(name: &str, conns: &[&serde_json::Value]) -> String {
+/// `Ok(frames given)` when the link recorded everything, otherwise what is missing and why.
+fn note(name: &str, conns: &[&serde_json::Value]) -> Result<u64, String> {
     let sum = |field: &str| -> u64 { conns.iter().filter_map(|c| c[field].as_u64()).sum() };
     let (frames, rejected) = (sum("frames"), sum("rejected"));
     // Recorded from this link, or already from the air (the same datagram, recorded once).
@@ -49,13 +67,13 @@ fn note(name: &str, conns: &[&serde_json::Value]) -> String {
             .filter_map(|c| c["ended"].as_str())
             .next_back()
             .unwrap_or("?");
-        return format!(
+        return Err(format!(
             "{name}: no end frame on its recorder link ({how}) after {frames} frames, \
              {recorded} recorded: whatever it sent later is missing, how much cannot be told"
-        );
+        ));
     };
     if recorded == given {
-        return format!("{name}: {given} frames given, {recorded} recorded");
+        return Ok(given);
     }
     let mut why = Vec::new();
     if dropped > 0 {
@@ -70,10 +88,10 @@ fn note(name: &str, conns: &[&serde_json::Value]) -> String {
     if rejected > 0 {
         why.push(format!("{rejected} rejected by the recorder"));
     }
-    format!(
+    Err(format!(
         "{name}: {given} frames given, {recorded} recorded: {}",
         why.join(", ")
-    )
+    ))
 }
 
 #[cfg(test)]
@@ -99,11 +117,11 @@ mod tests {
         assert_eq!(
             link_notes(&links),
             [
+                "recorder links: 1 sender(s) gave 10 frames, all recorded",
                 "gcs: no end frame on its recorder link (closed without end frame) after 5 \
                  frames, 5 recorded: whatever it sent later is missing, how much cannot be told",
                 "payload 103: 9 frames given, 7 recorded: 2 dropped by the link (queue full or \
                  oversize)",
-                "plant: 10 frames given, 10 recorded",
             ]
         );
     }
