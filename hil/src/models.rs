@@ -94,19 +94,7 @@ pub fn judge_config(scenario: &Scenario) -> judge::JudgeConfig {
     );
     c.landing_tolerance_m = crate::LANDING_TOLERANCE_M;
     c.recovers = gcs::recovers(scenario);
-    c.obstacles = scenario
-        .obstacles
-        .iter()
-        .map(|o| match o {
-            scenario::Obstacle::Circle { center, radius_m } => judge::Obstacle::Circle {
-                center: *center,
-                radius_m: *radius_m,
-            },
-            scenario::Obstacle::Polygon { vertices } => judge::Obstacle::Polygon {
-                vertices: vertices.clone(),
-            },
-        })
-        .collect();
+    c.obstacles = scenario.obstacles.clone();
     c.uavs = scenario
         .uavs
         .iter()

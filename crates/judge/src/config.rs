@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::Obstacle;
+use scenario::Obstacle;
 
 /// A UAV of the run and what finishing its mission means.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -31,7 +31,7 @@ pub struct ScriptedFault {
 }
 
 /// The judge's settings.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct JudgeConfig {
     /// Pair safe distance `r_A + r_B` (m), horizontal.
     pub safe_distance_m: f64,

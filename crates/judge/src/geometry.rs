@@ -1,35 +1,16 @@
-//! Signed distance from a point to an obstacle's boundary: the judge's own geometry, independent
-//! of the avoidance's (a judge that shared the avoidance's code would share its bugs).
+//! Signed distance from a point to a scenario obstacle's boundary: the judge's own geometry,
+//! independent of the avoidance's (a judge that shared the avoidance's code would share its
+//! bugs); the obstacle type is the scenario's, the one definition.
 
-use serde::{Deserialize, Serialize};
+use scenario::Obstacle;
 
-/// A static obstacle in the horizontal plane (ENU metres); it extends from the ground up.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum Obstacle {
-    /// A circle.
-    Circle {
-        /// Centre `[x, y]`.
-        center: [f64; 2],
-        /// Radius (m).
-        radius_m: f64,
-    },
-    /// A simple polygon, convex or not, vertices in order.
-    Polygon {
-        /// Vertices `[x, y]`.
-        vertices: Vec<[f64; 2]>,
-    },
-}
-
-impl Obstacle {
-    /// Distance from `p` to the boundary: positive outside, negative inside.
-    pub fn signed_distance(&self, p: [f64; 2]) -> f64 {
-        match self {
-            Obstacle::Circle { center, radius_m } => {
-                (p[0] - center[0]).hypot(p[1] - center[1]) - radius_m
-            }
-            Obstacle::Polygon { vertices } => polygon_signed_distance(vertices, p),
+/// Distance from `p` to the obstacle's boundary: positive outside, negative inside.
+pub fn signed_distance(obstacle: &Obstacle, p: [f64; 2]) -> f64 {
+    match obstacle {
+        Obstacle::Circle { center, radius_m } => {
+            (p[0] - center[0]).hypot(p[1] - center[1]) - radius_m
         }
+        Obstacle::Polygon { vertices } => polygon_signed_distance(vertices, p),
     }
 }
 
@@ -76,8 +57,8 @@ mod tests {
             center: [0.0, 0.0],
             radius_m: 10.0,
         };
-        assert_eq!(c.signed_distance([20.0, 0.0]), 10.0);
-        assert_eq!(c.signed_distance([5.0, 0.0]), -5.0);
+        assert_eq!(signed_distance(&c, [20.0, 0.0]), 10.0);
+        assert_eq!(signed_distance(&c, [5.0, 0.0]), -5.0);
         // A U: the pocket between the arms is outside.
         let u = Obstacle::Polygon {
             vertices: vec![
@@ -91,8 +72,8 @@ mod tests {
                 [0.0, 30.0],
             ],
         };
-        assert!((u.signed_distance([15.0, 20.0]) - 5.0).abs() < 1e-12);
-        assert!((u.signed_distance([5.0, 20.0]) + 5.0).abs() < 1e-12);
-        assert!((u.signed_distance([-3.0, 0.0]) - 3.0).abs() < 1e-12);
+        assert!((signed_distance(&u, [15.0, 20.0]) - 5.0).abs() < 1e-12);
+        assert!((signed_distance(&u, [5.0, 20.0]) + 5.0).abs() < 1e-12);
+        assert!((signed_distance(&u, [-3.0, 0.0]) - 3.0).abs() < 1e-12);
     }
 }

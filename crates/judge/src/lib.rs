@@ -46,7 +46,7 @@ use serde::{Deserialize, Serialize};
 pub use completion::{UavProgress, UavVerdict};
 pub use config::{JudgeConfig, ScriptedFault, UavPlan};
 pub use events::{Event, EventKind, EventLog};
-pub use geometry::Obstacle;
+pub use geometry::signed_distance;
 pub use obstacles::{MinClearance, ObstacleEncounter, ObstacleTracker};
 pub use pairs::{Encounter, MinSeparation, PairTracker};
 

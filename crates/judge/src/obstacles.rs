@@ -6,7 +6,9 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::Obstacle;
+use scenario::Obstacle;
+
+use crate::geometry::signed_distance;
 use crate::pairs::HYSTERESIS_M;
 
 /// The closest any airborne UAV came to an obstacle boundary.
@@ -74,7 +76,7 @@ impl ObstacleTracker {
             for k in 0..self.obstacles.len() {
                 let key = (uav, k);
                 let c = if p[2] > self.ground_height_m {
-                    self.obstacles[k].signed_distance([p[0], p[1]])
+                    signed_distance(&self.obstacles[k], [p[0], p[1]])
                 } else {
                     f64::INFINITY
                 };
