@@ -10,7 +10,7 @@ use std::sync::mpsc::{Sender, channel};
 use std::thread;
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use proto::{Message, Signer, Verifier};
 
 use crate::timeline::{GcsEvent, Phase, Timeline};
@@ -64,9 +64,7 @@ pub fn run(
     key: Option<proto::Key>,
     stop: Arc<AtomicBool>,
 ) -> Result<bool> {
-    if !(args.speed.is_finite() && args.speed > 0.0) {
-        bail!("--speed {}: must be a positive number", args.speed);
-    }
+    net::check_speed(args.speed).map_err(anyhow::Error::msg)?;
     let duration = args.duration_s.unwrap_or(scenario.duration_s);
     let (tx, inbox) = channel();
     let uplink = net::multicast_receiver(args.uplink, args.interface)

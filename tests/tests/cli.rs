@@ -405,7 +405,7 @@ fn keygen_writes_a_private_key_and_never_overwrites() {
 /// `--speed 0` (or negative) would stop sim time or divide by zero: every process that takes a
 /// speed refuses it (`hil sim` runs in virtual time and has none).
 #[test]
-fn every_process_refuses_a_speed_that_is_not_positive() {
+fn every_process_refuses_a_speed_out_of_range() {
     let b = common::bins();
     let dir = common::out_dir("speed-0");
     let out = dir.display().to_string();
@@ -416,7 +416,7 @@ fn every_process_refuses_a_speed_that_is_not_positive() {
         layout.uplink.to_string(),
     );
     let radio = format!("air://{air}");
-    for speed in ["0", "-2"] {
+    for speed in ["0", "-2", "1e-300", "1e9"] {
         // `--speed=-2`: after a separate `--speed`, clap would read "-2" as a flag.
         let speed_arg = format!("--speed={speed}");
         let s = speed_arg.as_str();
@@ -458,5 +458,33 @@ fn every_process_refuses_a_speed_that_is_not_positive() {
             assert!(t.contains("--speed"), "{what} {s}: {t}");
         }
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_ports_and_durations_are_refused_with_a_message() {
+    let b = common::bins();
+    let dir = common::out_dir("bad-input");
+    let out = dir.display().to_string();
+    let t = assert_clean_failure(
+        &run(&b.hil, &["run", "--base-port", "65535", "--out", &out]),
+        "hil run --base-port 65535",
+    );
+    assert!(
+        t.contains("--base-port 65535") && t.contains("65531"),
+        "{t}"
+    );
+    let file = dir.join("long.toml");
+    let mut s = scenario::builtin("paper-case4").unwrap();
+    s.duration_s = 1e300;
+    std::fs::write(&file, s.to_toml()).unwrap();
+    let f = file.display().to_string();
+    let check = assert_clean_failure(&run(&b.hil, &["check", &f]), "hil check 1e300 s");
+    assert!(
+        check.contains("duration_s") && check.contains("long.toml:"),
+        "{check}"
+    );
+    let t = assert_clean_failure(&run(&b.hil, &["run", &f, "--out", &out]), "hil run 1e300 s");
+    assert!(t.contains("duration_s"), "{t}");
     let _ = std::fs::remove_dir_all(&dir);
 }

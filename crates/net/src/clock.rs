@@ -89,3 +89,33 @@ mod tests {
         );
     }
 }
+
+/// The sim-time speeds every process accepts (sim seconds per wall second): slower than 1/1000
+/// is a typo, and faster than 1000× no plant step, payload or socket keeps up with (a 0.1 s step
+/// would be due every 0.1 ms), so the run would measure the machine, not the swarm.
+pub const SPEED_RANGE: (f64, f64) = (0.001, 1000.0);
+
+/// `speed` if it is in [`SPEED_RANGE`], otherwise the message for `--speed`.
+pub fn check_speed(speed: f64) -> Result<f64, String> {
+    let (lo, hi) = SPEED_RANGE;
+    if speed.is_finite() && (lo..=hi).contains(&speed) {
+        Ok(speed)
+    } else {
+        Err(format!(
+            "--speed {speed}: must be a number from {lo} to {hi} (sim seconds per wall second)"
+        ))
+    }
+}
+
+#[cfg(test)]
+mod speed_tests {
+    use super::*;
+
+    #[test]
+    fn speeds_out_of_range_are_refused() {
+        for bad in [0.0, -2.0, 1e-300, 1e9, f64::NAN, f64::INFINITY] {
+            assert!(check_speed(bad).unwrap_err().contains("--speed"), "{bad}");
+        }
+        assert_eq!(check_speed(10.0), Ok(10.0));
+    }
+}

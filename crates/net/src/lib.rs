@@ -14,7 +14,7 @@ mod layout;
 mod recorder_link;
 mod udp;
 
-pub use crate::clock::{SimClock, wall_us};
+pub use crate::clock::{SPEED_RANGE, SimClock, check_speed, wall_us};
 pub use crate::keyfile::{KeyFileError, generate_key, read_key, write_key};
 pub use crate::layout::RunLayout;
 pub use crate::recorder_link::{

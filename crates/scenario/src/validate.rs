@@ -15,6 +15,9 @@ use crate::model::{
 };
 use crate::spans::FieldPath;
 
+/// The longest run a scenario may ask for (s): a week of sim time; longer is a typo (1e300).
+pub const MAX_DURATION_S: f64 = 604_800.0;
+
 /// One semantic problem, located by field path.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Issue {
@@ -101,6 +104,15 @@ pub(crate) fn build(f: FileScenario) -> (Scenario, Vec<Issue>) {
         c.fail(&root.key("name"), "must not be empty");
     }
     c.positive(&root.key("duration_s"), f.duration_s);
+    if f.duration_s > MAX_DURATION_S {
+        c.fail(
+            &root.key("duration_s"),
+            format!(
+                "must be at most {MAX_DURATION_S} s (a week of sim time), got {}",
+                f.duration_s
+            ),
+        );
+    }
     check_params(&mut c, &f.params, &root.key("params"));
     check_plant(&mut c, &f.plant, &root.key("plant"));
     let obstacles: Vec<Obstacle> = f

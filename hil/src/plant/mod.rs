@@ -12,7 +12,7 @@ use std::sync::mpsc::channel;
 use std::thread;
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use link::PlantEndpoint;
 use proto::{Message, Signer};
 
@@ -81,9 +81,7 @@ pub struct PlantCounters {
 
 /// Runs the plant until SIGINT/SIGTERM or the scenario's duration.
 pub fn run(args: PlantArgs) -> Result<()> {
-    if !(args.speed.is_finite() && args.speed > 0.0) {
-        bail!("--speed {}: must be a positive number", args.speed);
-    }
+    net::check_speed(args.speed).map_err(anyhow::Error::msg)?;
     let scenario = crate::load_scenario(&args.scenario)?;
     let key = crate::key_from_args(args.key.as_deref(), args.no_key)?;
     let stop = crate::stop_flag()?;

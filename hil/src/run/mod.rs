@@ -56,9 +56,7 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
         .clone()
         .unwrap_or_else(|| scenario::DEFAULT_SCENARIO.to_string());
     let scenario = crate::load_scenario(&name)?;
-    if !(args.speed.is_finite() && args.speed > 0.0) {
-        bail!("--speed {}: must be a positive number", args.speed);
-    }
+    net::check_speed(args.speed).map_err(anyhow::Error::msg)?;
     let stop = crate::stop_flag()?;
     let out = &args.out;
     let logs = out.join("logs");
@@ -72,13 +70,15 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     };
     let mcap = out.join("run.mcap");
     let _ = fs::remove_file(&mcap);
-    let layout = net::RunLayout::on(
-        args.interface,
-        match args.base_port {
-            Some(p) => p,
-            None => free_base_port(args.interface)?,
-        },
-    );
+    let base_port = match args.base_port {
+        // The run takes five ports, base..=base+4: none may wrap around to port 0.
+        Some(p) if p > u16::MAX - 4 || p == 0 => {
+            bail!("--base-port {p}: the run uses five ports from it, so it must be 1 to 65531")
+        }
+        Some(p) => p,
+        None => free_base_port(args.interface)?,
+    };
+    let layout = net::RunLayout::on(args.interface, base_port);
     let namespace = link::Namespace::unique();
     // A run that crashed or was SIGKILLed left its dead nodes' files in its own namespace: the
     // next start on the machine sweeps them (live runs' nodes are never touched).
@@ -223,8 +223,10 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     let mut events: Vec<judge::Event> = Vec::new();
     let mut progress = progress::Progress::new(&layout, scenario.duration_s);
     // Wall-time budget: the scenario's duration at this speed, plus start-up slack.
-    let budget =
-        Duration::from_secs_f64(scenario.duration_s / args.speed) + Duration::from_secs(30);
+    // Scenarios last at most a week and speeds are at least 1/1000: this always fits.
+    let budget = Duration::try_from_secs_f64(scenario.duration_s / args.speed)
+        .context("the run's wall-time budget")?
+        + Duration::from_secs(30);
     loop {
         std::thread::sleep(Duration::from_millis(200));
         progress.update();

@@ -185,9 +185,7 @@ pub fn run(args: Args) -> Result<()> {
     let Some(id) = fly.id else {
         bail!("--id is required to fly (or use `payload keygen FILE`)");
     };
-    if !(fly.speed.is_finite() && fly.speed > 0.0) {
-        bail!("--speed {}: must be a positive number", fly.speed);
-    }
+    net::check_speed(fly.speed).map_err(anyhow::Error::msg)?;
     if !(fly.arrival_radius_m.is_finite() && fly.arrival_radius_m > 0.0) {
         bail!(
             "--arrival-radius-m {}: must be a positive number",
