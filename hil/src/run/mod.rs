@@ -221,7 +221,11 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     let mut notes = Vec::new();
     // What only this supervisor sees: processes that ended; the judge weighs them.
     let mut events: Vec<judge::Event> = Vec::new();
-    let mut progress = progress::Progress::new(&layout, scenario.duration_s);
+    let mut progress = progress::Progress::new(
+        &layout,
+        scenario.duration_s,
+        Some(net::read_key(&key_path)?),
+    );
     // Wall-time budget: the scenario's duration at this speed, plus start-up slack.
     // Scenarios last at most a week and speeds are at least 1/1000: this always fits.
     let budget = Duration::try_from_secs_f64(scenario.duration_s / args.speed)

@@ -1,5 +1,7 @@
 //! `hil run`'s progress line: sim time, the swarm's modes and the minimum separation so far,
-//! read from the heartbeats on the uplink group. Quiet when stderr is not a terminal.
+//! read from the heartbeats on the uplink group — verified with the swarm key, so a forged
+//! heartbeat cannot draw a failsafe or a near miss that never happened. Quiet when stderr is
+//! not a terminal.
 
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -7,8 +9,8 @@ use std::net::UdpSocket;
 use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use proto::Message;
 use proto::uav_to_uav::{Entry, UavMode};
+use proto::{Message, Verifier};
 
 /// The progress display.
 pub struct Progress {
@@ -18,11 +20,12 @@ pub struct Progress {
     t_s: f64,
     min_separation: Option<f64>,
     buf: Vec<u8>,
+    verifier: Verifier,
 }
 
 impl Progress {
-    /// Listens on the run's uplink group.
-    pub fn new(layout: &net::RunLayout, duration_s: f64) -> Self {
+    /// Listens on the run's uplink group; believes only what `key` verifies.
+    pub fn new(layout: &net::RunLayout, duration_s: f64, key: Option<proto::Key>) -> Self {
         let socket = net::multicast_receiver(layout.uplink, layout.interface).ok();
         if let Some(s) = &socket {
             let _ = s.set_nonblocking(true);
@@ -43,20 +46,32 @@ impl Progress {
             t_s: 0.0,
             min_separation: None,
             buf: vec![0; net::MAX_DATAGRAM],
+            verifier: Verifier::new(key, Default::default()),
+        }
+    }
+
+    /// One datagram from the uplink: a verified heartbeat updates the view, anything else is
+    /// ignored.
+    fn take(&mut self, bytes: &[u8]) {
+        if let Ok((_, Message::Heartbeat(hb))) = self.verifier.open(net::wall_us(), bytes)
+            && let Some(own) = hb.entries.first()
+        {
+            self.t_s = self.t_s.max(own.gps_time_s);
+            self.uavs.insert(own.id, *own);
         }
     }
 
     /// Reads what arrived and redraws.
     pub fn update(&mut self) {
-        let Some(socket) = &self.socket else { return };
-        while let Ok((n, _)) = socket.recv_from(&mut self.buf) {
-            if let Ok((_, Message::Heartbeat(hb))) = proto::decode(&self.buf[..n])
-                && let Some(own) = hb.entries.first()
-            {
-                self.t_s = self.t_s.max(own.gps_time_s);
-                self.uavs.insert(own.id, *own);
-            }
+        let Some(socket) = self.socket.take() else {
+            return;
+        };
+        let mut buf = std::mem::take(&mut self.buf);
+        while let Ok((n, _)) = socket.recv_from(&mut buf) {
+            self.take(&buf[..n]);
         }
+        self.buf = buf;
+        self.socket = Some(socket);
         let airborne: Vec<&Entry> = self.uavs.values().filter(|e| e.position[2] > 1.0).collect();
         for (i, a) in airborne.iter().enumerate() {
             for b in &airborne[i + 1..] {
@@ -111,5 +126,61 @@ fn mode_name(m: UavMode) -> &'static str {
         UavMode::Landed => "landed",
         UavMode::Hold => "holding",
         UavMode::Failsafe => "FAILSAFE",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proto::uav_to_uav::Heartbeat;
+    use proto::{Key, Signer};
+
+    fn heartbeat(id: u32, mode: UavMode) -> Message {
+        let own = Entry {
+            id,
+            valency: 0,
+            total_known: 1,
+            position: [0.0, 0.0, 60.0],
+            velocity: [0.0; 3],
+            gps_time_s: 42.0,
+            mode,
+            replacement_id: 0,
+            target_id: 0,
+            want_target_id: 0,
+            cost: 0.0,
+            status: 0,
+            priority: 2,
+        };
+        Message::Heartbeat(Heartbeat { entries: vec![own] })
+    }
+
+    #[test]
+    fn forged_heartbeats_do_not_reach_the_progress_line() {
+        let key = Key::from_bytes([7; 32]);
+        let mut p = Progress {
+            socket: None,
+            bar: None,
+            uavs: BTreeMap::new(),
+            t_s: 0.0,
+            min_separation: None,
+            buf: Vec::new(),
+            verifier: Verifier::new(Some(key.clone()), Default::default()),
+        };
+        let now = net::wall_us();
+        let forged = Signer::new(113, Some(Key::from_bytes([9; 32])))
+            .seal(now, &heartbeat(113, UavMode::Failsafe))
+            .unwrap();
+        let unsigned = Signer::new(113, None)
+            .seal(now, &heartbeat(113, UavMode::Failsafe))
+            .unwrap();
+        p.take(&forged);
+        p.take(&unsigned);
+        assert!(p.uavs.is_empty(), "a forged heartbeat was believed");
+        let real = Signer::new(113, Some(key))
+            .seal(now, &heartbeat(113, UavMode::Mission))
+            .unwrap();
+        p.take(&real);
+        assert_eq!(p.uavs[&113].mode, UavMode::Mission);
+        assert_eq!(p.t_s, 42.0);
     }
 }
