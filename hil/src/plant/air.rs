@@ -20,9 +20,12 @@ pub struct AirCounters {
     pub dropped: u64,
     /// Of the dropped copies: those for a receiver whose radio address was not known yet.
     pub receiver_unknown: u64,
-    /// Datagrams that did not decode (not forwarded).
+    /// Verified datagrams that were not heartbeats (not forwarded).
     pub unparseable: u64,
-    /// Reports sent to the recorder: one per copy decided, one per unparseable datagram.
+    /// Heartbeats that did not verify with the swarm key (forged, replayed, stale): not
+    /// forwarded, not reported one by one — a flood without the key costs the air a tag check.
+    pub rejected: u64,
+    /// Reports sent to the recorder: one per copy decided.
     pub reports: u64,
 }
 
@@ -55,20 +58,19 @@ impl AirEmulator {
     ) -> Vec<AirReport> {
         let t = world.t_s();
         self.counters.received += 1;
-        let Ok((header, Message::Heartbeat(_))) = proto::decode(&bytes) else {
-            self.counters.unparseable += 1;
-            self.counters.reports += 1;
-            return vec![AirReport {
-                t_s: t,
-                from: 0,
-                to: 0,
-                seq: 0,
-                outcome: Outcome::Dropped(DropReason::Unparseable),
-            }];
+        // Verified before anything is forwarded: the air carries only what a swarm member sent.
+        let header = match self.verifier.open(net::wall_us(), &bytes) {
+            Ok((header, Message::Heartbeat(_))) => header,
+            Ok(_) => {
+                self.counters.unparseable += 1;
+                return Vec::new();
+            }
+            Err(_) => {
+                self.counters.rejected += 1;
+                return Vec::new();
+            }
         };
-        if self.verifier.open(net::wall_us(), &bytes).is_ok() {
-            self.addresses.insert(header.sender, src);
-        }
+        self.addresses.insert(header.sender, src);
         let mut reports = Vec::new();
         let known = |to: u32| self.addresses.contains_key(&to);
         for (to, fate) in world.route(header.sender, &bytes, &known) {
@@ -111,5 +113,64 @@ impl AirEmulator {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proto::uav_to_uav::{Entry, Heartbeat, UavMode};
+    use proto::{Key, Signer};
+
+    fn heartbeat(id: u32) -> Message {
+        let own = Entry {
+            id,
+            valency: 0,
+            total_known: 1,
+            position: [0.0, 0.0, 60.0],
+            velocity: [0.0; 3],
+            gps_time_s: 1.0,
+            mode: UavMode::Mission,
+            replacement_id: 0,
+            target_id: 0,
+            want_target_id: 0,
+            cost: 0.0,
+            status: 0,
+            priority: 2,
+        };
+        Message::Heartbeat(Heartbeat { entries: vec![own] })
+    }
+
+    #[test]
+    fn only_verified_heartbeats_are_forwarded() {
+        let key = Key::from_bytes([3; 32]);
+        let mut world: world::World<Vec<u8>> = world::World::new(
+            world::PlantConfig::default(),
+            world::AirConfig::default(),
+            &[(1, [0.0, 0.0]), (2, [50.0, 0.0])],
+        )
+        .unwrap();
+        let mut air = AirEmulator::new(Some(key.clone()));
+        let src: SocketAddr = "127.0.0.1:4000".parse().unwrap();
+        let now = net::wall_us();
+        // UAV 2 speaks first, so the air knows where to send copies for it.
+        let two = Signer::new(2, Some(key.clone()))
+            .seal(now, &heartbeat(2))
+            .unwrap();
+        air.receive(two, "127.0.0.1:4002".parse().unwrap(), &mut world);
+        let forged = Signer::new(1, Some(Key::from_bytes([4; 32])))
+            .seal(now, &heartbeat(1))
+            .unwrap();
+        assert!(air.receive(forged, src, &mut world).is_empty());
+        assert!(air.receive(b"garbage".to_vec(), src, &mut world).is_empty());
+        assert_eq!(air.counters.rejected, 2);
+        assert!(
+            world.take_due().is_empty(),
+            "a forged heartbeat was forwarded"
+        );
+        let real = Signer::new(1, Some(key)).seal(now, &heartbeat(1)).unwrap();
+        let reports = air.receive(real.clone(), src, &mut world);
+        assert_eq!(reports.len(), 1);
+        assert_eq!(world.take_due(), vec![(2, real)]);
     }
 }
