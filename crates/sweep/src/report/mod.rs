@@ -16,7 +16,8 @@
 //!
 //! ```no_run
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
-//! # let (out, records): (std::path::PathBuf, Vec<sweep::RunRecord>) = unimplemented!();
+//! let out = std::path::PathBuf::from("out/sweep");
+//! let records: Vec<sweep::RunRecord> = Vec::new(); // read from out/runs.jsonl
 //! let report = sweep::report::build("crossing", &["uavs".to_string()], &records);
 //! std::fs::write(out.join("report.json"), serde_json::to_string_pretty(&report)?)?;
 //! let md = sweep::report::markdown(&report)
