@@ -16,7 +16,7 @@ use crate::mission::{Mission, Rates};
 use crate::output::{Event, Transmit};
 
 /// Loop settings used until the GCS sends a mission (the paper's HIL values).
-const DEFAULT_RATES: Rates = Rates {
+pub const DEFAULT_RATES: Rates = Rates {
     command_hz: 4.0,
     heartbeat_hz: 1.0,
 };

@@ -32,7 +32,7 @@ mod output;
 mod route;
 
 pub use crate::config::{GcsSilencePolicy, PayloadConfig};
-pub use crate::core::{Payload, PayloadError};
+pub use crate::core::{DEFAULT_RATES, Payload, PayloadError};
 pub use crate::guidance::Gains;
 pub use crate::mission::{Mission, MissionError, Rates, obstacle_from_wire, variant_from_wire};
 pub use crate::output::{Event, Transmit};

@@ -3,6 +3,7 @@
 //! commands, runs the air emulator, and copies everything to the recorder.
 
 mod air;
+mod pacing;
 
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
@@ -15,6 +16,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use link::PlantEndpoint;
 use proto::{Message, Signer};
+
+use pacing::Pacer;
 
 pub use air::{AirCounters, AirEmulator};
 
@@ -77,6 +80,8 @@ pub struct PlantCounters {
     pub command_losses: u64,
     /// Commands that reached the plant after the step they were meant for (a late payload).
     pub late_commands: u64,
+    /// How long the plant waited for late payloads (see [`pacing`]).
+    pub pacing: pacing::PacingCounters,
 }
 
 /// Runs the plant until SIGINT/SIGTERM or the scenario's duration.
@@ -125,7 +130,11 @@ pub fn run(args: PlantArgs) -> Result<()> {
     };
     let mut counters = PlantCounters::default();
     let wall_period = Duration::from_secs_f64(world.sample_period_s() / args.speed);
-    let started = Instant::now();
+    // Moves later by every wait for a late payload: sim time slips instead of catching up.
+    let mut schedule_origin = Instant::now();
+    let command_period_s =
+        (1.0 / scenario.params.command_hz).max(1.0 / payload::DEFAULT_RATES.command_hz);
+    let mut pacer = Pacer::new(command_period_s, world.sample_period_s());
     tracing::info!(uavs = ids.len(), speed = args.speed, "plant up");
     let mut seqs: BTreeMap<u32, u64> = BTreeMap::new();
     let mut last_command_s: BTreeMap<u32, (f64, Instant)> = BTreeMap::new();
@@ -134,7 +143,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
     // heartbeats sent at t); then the step, and the copies due at the new instant.
     publish_states(&world, &mut endpoints, &mut tap, &mut counters, &mut seqs);
     while !stop.load(Ordering::Relaxed) && world.t_s() < scenario.duration_s {
-        let deadline = started + wall_period * (world.step_index() as u32 + 1);
+        let deadline = schedule_origin + wall_period * (world.step_index() as u32 + 1);
         let now = Instant::now();
         if deadline > now {
             thread::sleep(deadline - now);
@@ -142,6 +151,15 @@ pub fn run(args: PlantArgs) -> Result<()> {
             counters.late_steps += 1;
         }
         drain_commands(
+            &mut endpoints,
+            &mut world,
+            &mut tap,
+            &mut counters,
+            &mut last_command_s,
+            &mut pacer,
+        );
+        schedule_origin += wait_for_late_payloads(
+            &mut pacer,
             &mut endpoints,
             &mut world,
             &mut tap,
@@ -165,9 +183,11 @@ pub fn run(args: PlantArgs) -> Result<()> {
         &mut tap,
         &mut counters,
         &mut last_command_s,
+        &mut pacer,
     );
     counters.late_commands = world.late_commands();
     counters.tapped = tap.sent;
+    counters.pacing = pacer.counters.clone();
     counters.air = air.counters;
     // Everything tapped reaches the recorder before the counters say it was sent.
     let link = tap.link.as_mut().map(|l| l.close(net::CLOSE_WITHIN));
@@ -237,6 +257,7 @@ fn drain_commands(
     tap: &mut Tap,
     counters: &mut PlantCounters,
     last_command_s: &mut BTreeMap<u32, (f64, Instant)>,
+    pacer: &mut Pacer,
 ) {
     let t = world.t_s();
     for (&id, endpoint) in endpoints.iter_mut() {
@@ -258,6 +279,7 @@ fn drain_commands(
                 Ok(Some(c)) => {
                     counters.commands_received += 1;
                     last_command_s.insert(id, (t, Instant::now()));
+                    pacer.commanded(id, c.t_s, t);
                     if world.submit_command(id, c.velocity, c.t_s).is_ok() {
                         let cmd = proto::uav_to_plant::VelocityCommand {
                             t_s: c.t_s,
@@ -274,6 +296,34 @@ fn drain_commands(
             }
         }
     }
+}
+
+/// Waits (at most [`pacing::PATIENCE`]) until no paced payload is behind the plant's time, and
+/// returns how long it waited.
+fn wait_for_late_payloads(
+    pacer: &mut Pacer,
+    endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
+    world: &mut world::World<Vec<u8>>,
+    tap: &mut Tap,
+    counters: &mut PlantCounters,
+    last_command_s: &mut BTreeMap<u32, (f64, Instant)>,
+) -> Duration {
+    let t = world.t_s();
+    if pacer.behind(t).is_empty() {
+        return Duration::ZERO;
+    }
+    let started = Instant::now();
+    let late = loop {
+        thread::sleep(pacing::POLL);
+        drain_commands(endpoints, world, tap, counters, last_command_s, pacer);
+        let behind = pacer.behind(t);
+        if behind.is_empty() || started.elapsed() >= pacing::PATIENCE {
+            break behind;
+        }
+    };
+    let waited = started.elapsed();
+    pacer.waited(waited, &late);
+    waited
 }
 
 /// Copies to the recorder over its lossless link, signed as the UAV they concern (states,

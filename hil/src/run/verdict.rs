@@ -53,6 +53,7 @@ pub fn verdict_from_recording(
         }
     }
     notes.extend(plant_lateness(&files));
+    notes.extend(plant_pacing(&files));
     for (reason, n) in &a.rejected {
         notes.push(format!(
             "{n} datagram(s) rejected by the recorder: {reason}"
@@ -86,6 +87,21 @@ fn plant_lateness(files: &[(String, serde_json::Value)]) -> Option<String> {
     (share(late_steps, steps) > 0.01 || share(late_commands, commands) > 0.01).then(|| {
         format!(
             "the machine did not keep up with --speed: {late_steps} of {steps} plant steps started late and {late_commands} of {commands} velocity commands missed their step (a lower --speed flies closer to hil sim)"
+        )
+    })
+}
+
+/// How often the plant waited for payloads the machine had not run in time (sim time slipped
+/// behind `--speed` rather than leave them behind), and how often it gave up on one.
+fn plant_pacing(files: &[(String, serde_json::Value)]) -> Option<String> {
+    let (_, plant) = files.iter().find(|(name, _)| name == "plant.json")?;
+    let pacing = &plant["pacing"];
+    let waits = pacing["waits"].as_u64().unwrap_or(0);
+    let waited_s = pacing["waited_wall_s"].as_f64().unwrap_or(0.0);
+    let gave_up = pacing["gave_up"].as_u64().unwrap_or(0);
+    (waits > 0).then(|| {
+        format!(
+            "the plant waited {waits} time(s), {waited_s:.1} s of wall time in all, for payloads the machine had not run in time (sim time slipped behind --speed instead of leaving them behind); it gave up on a payload {gave_up} time(s)"
         )
     })
 }
