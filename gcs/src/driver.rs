@@ -50,6 +50,10 @@ pub struct Args {
     /// Write the final counters and statuses as JSON here on exit.
     #[arg(long)]
     pub counters_out: Option<PathBuf>,
+    /// Take over a swarm already flying (this GCS replaces one that died): listen until every
+    /// UAV's status is heard, then go on with the mission where the statuses say it is.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 enum Inbound {
@@ -78,7 +82,11 @@ pub fn run(
     }
     let downlink = net::multicast_sender(args.interface).context("downlink socket")?;
     let mut gcs = Gcs {
-        timeline: Timeline::new(timeline_config(&scenario), missions(&scenario, 1), 0.0),
+        timeline: if args.resume {
+            Timeline::resume(timeline_config(&scenario), missions(&scenario, 1))
+        } else {
+            Timeline::new(timeline_config(&scenario), missions(&scenario, 1), 0.0)
+        },
         view: SwarmView::default(),
         clock: net::SimClock::new(args.speed, 1.0),
         signer: Signer::new(GCS_ID, key.clone()),

@@ -82,6 +82,13 @@ pub enum GcsEvent {
         /// The UAV.
         id: u32,
     },
+    /// A resumed timeline heard the swarm and takes up the mission in this phase.
+    Resumed {
+        /// Sim time.
+        t_s: f64,
+        /// The phase the statuses put it in.
+        phase: Phase,
+    },
 }
 
 #[derive(Clone, Debug, Default)]
@@ -107,6 +114,9 @@ pub struct Timeline {
     reported: Vec<u32>,
     outbox: VecDeque<GcsCommand>,
     events: VecDeque<GcsEvent>,
+    /// A resumed timeline listens before it commands (see [`Timeline::resume`]); the time it
+    /// first heard a UAV.
+    listening: Option<Option<f64>>,
 }
 
 impl Timeline {
@@ -130,6 +140,41 @@ impl Timeline {
             reported: Vec::new(),
             outbox: VecDeque::new(),
             events: VecDeque::new(),
+            listening: None,
+        }
+    }
+
+    /// A timeline that takes over a swarm already flying (the GCS crashed and was restarted):
+    /// it sends nothing until it has heard every UAV's status, or `lost_after_s` after the first
+    /// (then it goes on without the silent ones). The phases whose effect the statuses already
+    /// show (mission loaded, launched, on mission, cycles done) are passed at once, so the
+    /// mission goes on where it is instead of starting again.
+    pub fn resume(config: TimelineConfig, missions: Vec<MissionParams>) -> Self {
+        let mut timeline = Self::new(config, missions, 0.0);
+        timeline.listening = Some(None);
+        timeline
+    }
+
+    /// Whether a resumed timeline is still listening before it commands.
+    pub fn is_listening(&self) -> bool {
+        self.listening.is_some()
+    }
+
+    /// Ends the listening of a resumed timeline once every UAV is heard or the wait is over.
+    fn check_listening(&mut self, now_s: f64) {
+        let Some(first_heard) = self.listening else {
+            return;
+        };
+        let everyone_heard = self.uavs.values().all(|v| v.status.is_some());
+        let waited_out = first_heard.is_some_and(|t| now_s - t > self.config.lost_after_s);
+        if everyone_heard || waited_out {
+            self.listening = None;
+            self.advance(now_s);
+            self.events.push_back(GcsEvent::Resumed {
+                t_s: now_s,
+                phase: self.phase,
+            });
+            self.send_now(now_s);
         }
     }
 
@@ -168,6 +213,11 @@ impl Timeline {
         };
         view.status = Some(*status);
         view.last_heard_s = Some(now_s);
+        if self.listening == Some(None) {
+            // Sim time starts for a resumed timeline when it first hears the swarm.
+            self.listening = Some(Some(now_s));
+            self.started_s = now_s;
+        }
         if view.lost {
             view.lost = false;
             self.events.push_back(GcsEvent::UavBack {
@@ -176,10 +226,15 @@ impl Timeline {
             });
         }
         self.advance(now_s);
+        self.check_listening(now_s);
     }
 
     /// Time passed: check for lost UAVs, phase changes and repeats.
     pub fn handle_timeout(&mut self, now_s: f64) {
+        if self.listening == Some(None) {
+            return; // a resumed timeline that has heard nobody yet: its clock has not started
+        }
+        self.check_listening(now_s);
         let lost_after = self.config.lost_after_s;
         let started = self.started_s;
         for (id, view) in &mut self.uavs {
@@ -375,6 +430,9 @@ impl Timeline {
     /// commands to all (a repeat has the same seq, so a UAV that already applied it ignores it;
     /// it also tells the UAVs the GCS is alive).
     fn send_current(&mut self) {
+        if self.is_listening() {
+            return;
+        }
         match &self.current {
             // Waiting between phases (e.g. for the patrol cycles): say the GCS is alive, so
             // only a lost ground link makes a UAV report it silent.

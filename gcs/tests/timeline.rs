@@ -194,3 +194,67 @@ fn the_gcs_keeps_the_link_alive_while_it_waits() {
         "{keepalives} keep-alives in 3 s at one per second"
     );
 }
+
+fn resumed(ids: &[u32]) -> Timeline {
+    let scenario = scenario::builtin(scenario::DEFAULT_SCENARIO).unwrap();
+    let missions = gcs::missions(&scenario, 3)
+        .into_iter()
+        .filter(|m| ids.contains(&m.uav_id))
+        .collect();
+    Timeline::resume(config(), missions)
+}
+
+#[test]
+fn a_resumed_timeline_listens_then_takes_up_the_mission_where_the_statuses_say() {
+    let mut t = resumed(&[113, 112]);
+    t.handle_timeout(0.0);
+    assert!(sent(&mut t).is_empty(), "nothing before anyone is heard");
+    t.handle_status(250.0, 113, &status(UavMode::Mission, 3, true, 1));
+    t.handle_timeout(250.5);
+    assert!(
+        sent(&mut t).is_empty(),
+        "112 not heard yet: still listening"
+    );
+    assert!(t.is_listening());
+    t.handle_status(251.0, 112, &status(UavMode::Mission, 3, true, 1));
+    assert!(!t.is_listening());
+    assert_eq!(
+        t.phase(),
+        Phase::Recover,
+        "mission loaded, launched, on patrol"
+    );
+    let commands = sent(&mut t);
+    assert!(
+        commands
+            .iter()
+            .all(|(_, c)| !matches!(c, Command::Params(_) | Command::Launch)),
+        "no mission upload or launch again: {commands:?}"
+    );
+    let events: Vec<GcsEvent> = std::iter::from_fn(|| t.poll_event()).collect();
+    assert!(events.iter().any(|e| matches!(
+        e,
+        GcsEvent::Resumed {
+            phase: Phase::Recover,
+            ..
+        }
+    )));
+    for id in [113, 112] {
+        t.handle_status(400.0, id, &status(UavMode::Mission, 3, true, 2));
+    }
+    assert!(sent(&mut t).contains(&(Target::All, Command::Recover)));
+}
+
+#[test]
+fn a_resumed_timeline_goes_on_without_a_uav_it_never_hears() {
+    let mut t = resumed(&[113, 112]);
+    t.handle_status(100.0, 113, &status(UavMode::Mission, 3, true, 0));
+    t.handle_timeout(105.0);
+    assert!(t.is_listening());
+    t.handle_status(110.0, 113, &status(UavMode::Mission, 3, true, 0));
+    t.handle_timeout(111.0);
+    assert!(
+        !t.is_listening(),
+        "lost_after_s (10 s) after the first status"
+    );
+    assert_eq!(t.lost(), vec![112]);
+}

@@ -342,6 +342,15 @@ impl Payload {
                 if params.uav_id != self.config.id {
                     return ignore(self, "mission is for another UAV");
                 }
+                // A GCS that took over from one that died sends the mission again: keep the
+                // one flying (and its route progress) rather than start it over.
+                if self
+                    .mission
+                    .as_ref()
+                    .is_some_and(|m| m.params.mission_id == mission_id && m.params == *params)
+                {
+                    return true;
+                }
                 let mission = match Mission::new(params.clone()) {
                     Ok(mission) => mission,
                     Err(e) => {

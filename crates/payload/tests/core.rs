@@ -425,3 +425,20 @@ fn keep_alives_keep_the_gcs_heard_and_change_nothing() {
         "a keep-alive is not a command"
     );
 }
+
+#[test]
+fn the_same_mission_sent_again_by_a_new_gcs_keeps_the_patrol_going() {
+    let mut b = Bench::new();
+    let route = vec![[30.0, 0.0], [80.0, 0.0]];
+    b.start_mission(route.clone(), RouteMode::Patrol);
+    b.run_until(120.0, |b| b.uav.status().patrol_cycles_done >= 1);
+    // A GCS restarted after a crash: new command seqs, the same mission.
+    b.gcs(100, Command::Params(mission(route, RouteMode::Patrol)));
+    assert_eq!(b.uav.mode(), UavMode::Mission);
+    assert_eq!(
+        b.uav.status().patrol_cycles_done,
+        1,
+        "the route's progress was kept"
+    );
+    assert_eq!(b.uav.status().last_command_seq, 100, "acknowledged");
+}

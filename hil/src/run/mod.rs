@@ -231,36 +231,48 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
     let budget = Duration::try_from_secs_f64(scenario.duration_s / args.speed)
         .context("the run's wall-time budget")?
         + Duration::from_secs(30);
+    let mut gcs_restarts = 0;
     loop {
         std::thread::sleep(Duration::from_millis(200));
         progress.update();
         let mut fatal = false;
         let mut gcs_done = false;
+        let mut restart_gcs = false;
         for p in procs.iter_mut() {
             let Some(status) = p.poll() else { continue };
             match p.role {
                 Role::Gcs => {
-                    gcs_done = true;
                     // Without a recovery in the scenario nobody lands, so the GCS's "not
                     // every UAV landed" (exit 1) is expected: the verdict then rests on the
                     // mission cycles in the recording. Any other failure still fails the run.
                     let gcs_ok =
                         status.success() || (!gcs::recovers(&scenario) && status.code() == Some(1));
-                    if !gcs_ok {
-                        let t = progress.t_s();
-                        events.push(judge::Event::new(
-                            judge::EventKind::ProcessFailed,
-                            None,
-                            (t, t),
-                            format!("the GCS ended with {status}"),
-                        ));
-                        progress.println(&format!(
-                            "gcs (pid {}) ended: {status}; its log ends:\n{}",
-                            p.pid(),
-                            p.log_tail(8)
-                        ));
-                        notes.push(format!("gcs ended with {status}: run stopped"));
+                    if gcs_ok {
+                        gcs_done = true;
+                        continue;
                     }
+                    // Like a ground station rebooted on a real bench, the UAVs fly on meanwhile
+                    // (their GCS-silence policy applies) and a new GCS takes the mission up.
+                    restart_gcs = gcs_restarts < MAX_GCS_RESTARTS && !stop.load(Ordering::Relaxed);
+                    gcs_done = !restart_gcs;
+                    let t = progress.t_s();
+                    let what = if restart_gcs {
+                        "restarted with --resume"
+                    } else {
+                        "run stopped"
+                    };
+                    events.push(judge::Event::new(
+                        judge::EventKind::ProcessFailed,
+                        None,
+                        (t, t),
+                        format!("the GCS ended with {status}: {what}"),
+                    ));
+                    progress.println(&format!(
+                        "gcs (pid {}) ended: {status} ({what}); its log ends:\n{}",
+                        p.pid(),
+                        p.log_tail(8)
+                    ));
+                    notes.push(format!("gcs ended with {status} at t = {t:.1} s: {what}"));
                 }
                 Role::Payload(id) => {
                     let msg = format!(
@@ -296,6 +308,22 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
                     fatal = true;
                 }
             }
+        }
+        if restart_gcs {
+            gcs_restarts += 1;
+            let mut resume_args = gcs_args.clone();
+            resume_args.push("--resume".into());
+            let gcs = Proc::spawn(
+                Role::Gcs,
+                format!("gcs-{gcs_restarts}"),
+                &bins.gcs,
+                &resume_args,
+                &logs,
+            )?;
+            if let Some(slot) = procs.iter_mut().find(|p| p.role == Role::Gcs) {
+                *slot = gcs;
+            }
+            write_processes(out, &procs, &namespace, &layout)?;
         }
         if stop.load(Ordering::Relaxed) {
             notes.push("stopped by a signal (Ctrl-C) before the end".into());
@@ -428,6 +456,9 @@ fn free_base_port(interface: std::net::Ipv4Addr) -> Result<u16> {
     }
     bail!("no free range of five UDP ports found on {interface}")
 }
+
+/// How often `hil run` restarts a GCS that died before the run gives up.
+const MAX_GCS_RESTARTS: u32 = 3;
 
 /// The `payload`, `gcs` and `hil` binaries, which cargo puts side by side.
 struct Binaries {
