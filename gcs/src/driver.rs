@@ -6,7 +6,7 @@ use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Sender, channel};
+use std::sync::mpsc::SyncSender;
 use std::thread;
 use std::time::{Duration, Instant};
 
@@ -70,7 +70,7 @@ pub fn run(
 ) -> Result<bool> {
     net::check_speed(args.speed).map_err(anyhow::Error::msg)?;
     let duration = args.duration_s.unwrap_or(scenario.duration_s);
-    let (tx, inbox) = channel();
+    let (tx, inbox) = net::receive_queue();
     let uplink = net::multicast_receiver(args.uplink, args.interface)
         .with_context(|| format!("joining the uplink group {}", args.uplink))?;
     net::spawn_receiver("uplink", uplink, tx.clone(), |bytes, _| {
@@ -95,6 +95,7 @@ pub fn run(
         group: args.downlink,
         recorder: args.recorder.map(net::RecorderLink::connect).transpose()?,
         sent: 0,
+        rejected: net::RejectTally::new(net::REJECT_LOG_EVERY),
     };
     let on_terminal = std::io::stdout().is_terminal();
     let mut last_render = Instant::now();
@@ -121,6 +122,9 @@ pub fn run(
         let now_s = gcs.clock.now_s();
         gcs.timeline.handle_timeout(now_s);
         gcs.flush()?;
+        if let Some(line) = gcs.rejected.take_due() {
+            tracing::warn!("{line}");
+        }
         while let Some(event) = gcs.timeline.poll_event() {
             tracing::info!(t_s = now_s, ?event, "gcs");
             if let Some((t_s, id, what)) = report_of(&event) {
@@ -189,6 +193,7 @@ struct Gcs {
     group: SocketAddrV4,
     recorder: Option<net::RecorderLink>,
     sent: u64,
+    rejected: net::RejectTally,
 }
 
 impl Gcs {
@@ -206,7 +211,7 @@ impl Gcs {
                 }
             }
             Ok(_) => {}
-            Err(reject) => tracing::warn!(%reject, "datagram rejected"),
+            Err(reject) => self.rejected.note(reject),
         }
     }
 
@@ -225,7 +230,7 @@ impl Gcs {
     }
 }
 
-fn spawn_stdin(tx: Sender<Inbound>) -> Result<()> {
+fn spawn_stdin(tx: SyncSender<Inbound>) -> Result<()> {
     thread::Builder::new().name("stdin".into()).spawn(move || {
         for line in std::io::stdin().lock().lines().map_while(Result::ok) {
             if tx.send(Inbound::Typed(line)).is_err() {

@@ -12,6 +12,7 @@ mod clock;
 mod keyfile;
 mod layout;
 mod recorder_link;
+mod reject_tally;
 mod udp;
 
 pub use crate::clock::{SPEED_RANGE, SimClock, check_speed, wall_us};
@@ -21,4 +22,8 @@ pub use crate::recorder_link::{
     CLOSE_WITHIN, ConnReport, EndClaims, LinkCounters, LinkEvent, MAX_CONNECTIONS, QUEUE_FRAMES,
     RecorderLink, spawn_link_listener,
 };
-pub use crate::udp::{MAX_DATAGRAM, multicast_receiver, multicast_sender, spawn_receiver, unicast};
+pub use crate::reject_tally::{REJECT_LOG_EVERY, RejectTally};
+pub use crate::udp::{
+    MAX_DATAGRAM, RECEIVE_QUEUE, multicast_receiver, multicast_sender, receive_queue,
+    spawn_receiver, unicast,
+};

@@ -47,31 +47,71 @@ pub fn multicast_sender(interface: Ipv4Addr) -> io::Result<UdpSocket> {
     Ok(socket.into())
 }
 
+/// Datagrams a receiver thread holds for its process's main loop. A flood fills it and the
+/// rest is dropped and counted at the socket, instead of queueing without bound: memory stays
+/// flat, and what the main loop does get is fresh (a real heartbeat behind a million forged
+/// ones would arrive seconds late and be rejected as stale anyway).
+pub const RECEIVE_QUEUE: usize = 4096;
+
+/// A bounded channel of [`RECEIVE_QUEUE`] datagrams for [`spawn_receiver`].
+pub fn receive_queue<T>() -> (std::sync::mpsc::SyncSender<T>, std::sync::mpsc::Receiver<T>) {
+    std::sync::mpsc::sync_channel(RECEIVE_QUEUE)
+}
+
 /// Receives on `socket` in a thread of its own, handing each datagram (with its source) to
 /// `tx` after `wrap`; the thread ends when the receiving side is dropped or the socket fails.
+/// When `tx` is full the datagram is dropped and counted in the returned counter.
 pub fn spawn_receiver<T: Send + 'static>(
     name: &str,
     socket: UdpSocket,
-    tx: std::sync::mpsc::Sender<T>,
+    tx: std::sync::mpsc::SyncSender<T>,
     wrap: fn(Vec<u8>, SocketAddr) -> T,
-) -> io::Result<()> {
+) -> io::Result<std::sync::Arc<std::sync::atomic::AtomicU64>> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use std::sync::mpsc::TrySendError;
+    let dropped = std::sync::Arc::new(AtomicU64::new(0));
+    let counter = std::sync::Arc::clone(&dropped);
     std::thread::Builder::new()
         .name(name.to_string())
         .spawn(move || {
             let mut buf = vec![0u8; MAX_DATAGRAM];
             while let Ok((n, src)) = socket.recv_from(&mut buf) {
-                if tx.send(wrap(buf[..n].to_vec(), src)).is_err() {
-                    return;
+                match tx.try_send(wrap(buf[..n].to_vec(), src)) {
+                    Ok(()) => {}
+                    Err(TrySendError::Full(_)) => {
+                        counter.fetch_add(1, Ordering::Relaxed);
+                    }
+                    Err(TrySendError::Disconnected(_)) => return,
                 }
             }
         })?;
-    Ok(())
+    Ok(dropped)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::time::Duration;
+
+    #[test]
+    fn a_full_queue_drops_and_counts_instead_of_growing() {
+        let rx = unicast("127.0.0.1:0".parse().unwrap()).unwrap();
+        let addr = rx.local_addr().unwrap();
+        let (tx, inbox) = std::sync::mpsc::sync_channel(4);
+        let dropped = spawn_receiver("test", rx, tx, |b, _| b).unwrap();
+        let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
+        for i in 0..20u8 {
+            sender.send_to(&[i], addr).unwrap();
+        }
+        // Nothing is taken: four wait, the rest is dropped once the thread has read them all.
+        let deadline = std::time::Instant::now() + Duration::from_secs(30);
+        while dropped.load(std::sync::atomic::Ordering::Relaxed) < 16 {
+            assert!(std::time::Instant::now() < deadline, "never dropped");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let kept: Vec<Vec<u8>> = inbox.try_iter().collect();
+        assert_eq!(kept, vec![vec![0], vec![1], vec![2], vec![3]]);
+    }
 
     #[test]
     fn two_receivers_hear_one_multicast_datagram() {

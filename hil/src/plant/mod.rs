@@ -9,7 +9,6 @@ use std::collections::BTreeMap;
 use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
-use std::sync::mpsc::channel;
 use std::thread;
 use std::time::{Duration, Instant};
 
@@ -80,6 +79,8 @@ pub struct PlantCounters {
     pub command_losses: u64,
     /// Commands that reached the plant after the step they were meant for (a late payload).
     pub late_commands: u64,
+    /// Datagrams dropped at the air socket because the plant's queue was full (a flood).
+    pub air_queue_dropped: u64,
     /// How long the plant waited for late payloads (see [`pacing`]).
     pub pacing: pacing::PacingCounters,
 }
@@ -115,10 +116,11 @@ pub fn run(args: PlantArgs) -> Result<()> {
     }
     let mut air = AirEmulator::new(key.clone());
     let air_socket = net::unicast(args.air).with_context(|| format!("air socket {}", args.air))?;
-    let (air_tx, air_inbox) = channel();
-    net::spawn_receiver("air", air_socket.try_clone()?, air_tx, |bytes, src| {
-        (bytes, src)
-    })?;
+    let (air_tx, air_inbox) = net::receive_queue();
+    let air_queue_dropped =
+        net::spawn_receiver("air", air_socket.try_clone()?, air_tx, |bytes, src| {
+            (bytes, src)
+        })?;
     let mut tap = Tap {
         link: args.recorder.map(net::RecorderLink::connect).transpose()?,
         signers: ids
@@ -188,6 +190,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
     counters.late_commands = world.late_commands();
     counters.tapped = tap.sent;
     counters.pacing = pacer.counters.clone();
+    counters.air_queue_dropped = air_queue_dropped.load(Ordering::Relaxed);
     counters.air = air.counters;
     // Everything tapped reaches the recorder before the counters say it was sent.
     let link = tap.link.as_mut().map(|l| l.close(net::CLOSE_WITHIN));

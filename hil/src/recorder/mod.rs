@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
-use std::sync::mpsc::{RecvTimeoutError, channel};
+use std::sync::mpsc::RecvTimeoutError;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -71,7 +71,7 @@ pub fn run(args: RecordArgs) -> Result<()> {
     let scenario = crate::load_scenario(&args.scenario)?;
     let key = crate::key_from_args(args.key.as_deref(), args.no_key)?;
     let stop = crate::stop_flag()?;
-    let (tx, inbox) = channel();
+    let (tx, inbox) = net::receive_queue();
     let listener = std::net::TcpListener::bind(args.listen)
         .with_context(|| format!("recorder link listener {}", args.listen))?;
     net::spawn_link_listener(listener, tx.clone(), Inbound::Link)?;

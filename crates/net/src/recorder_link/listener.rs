@@ -5,7 +5,7 @@ use std::io::BufReader;
 use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc::Sender;
+use std::sync::mpsc::SyncSender;
 
 use super::{Frame, FrameError, read_frame};
 
@@ -67,9 +67,10 @@ pub enum LinkEvent {
 
 /// Accepts connections on `listener` in a thread, reading each in a thread of its own; events
 /// go to `tx` after `wrap`. Threads end when the receiving side is dropped.
+/// A full `tx` holds the link threads back (TCP pushes back on the sender): nothing is lost.
 pub fn spawn_link_listener<T: Send + 'static>(
     listener: TcpListener,
-    tx: Sender<T>,
+    tx: SyncSender<T>,
     wrap: fn(LinkEvent) -> T,
 ) -> std::io::Result<()> {
     let open = Arc::new(AtomicUsize::new(0));
@@ -119,7 +120,7 @@ pub fn spawn_link_listener<T: Send + 'static>(
 fn read_connection<T>(
     stream: TcpStream,
     conn: u64,
-    tx: &Sender<T>,
+    tx: &SyncSender<T>,
     wrap: fn(LinkEvent) -> T,
 ) -> ConnReport {
     let mut report = ConnReport::default();

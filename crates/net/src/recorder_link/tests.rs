@@ -1,6 +1,6 @@
 use std::io::Write;
 use std::net::{SocketAddr, TcpListener, TcpStream};
-use std::sync::mpsc::{Receiver, channel};
+use std::sync::mpsc::{Receiver, sync_channel};
 use std::time::{Duration, Instant};
 
 use super::*;
@@ -8,7 +8,7 @@ use super::*;
 fn listen() -> (SocketAddr, Receiver<LinkEvent>) {
     let l = TcpListener::bind("127.0.0.1:0").unwrap();
     let addr = l.local_addr().unwrap();
-    let (tx, rx) = channel();
+    let (tx, rx) = sync_channel(crate::RECEIVE_QUEUE);
     spawn_link_listener(l, tx, |e| e).unwrap();
     (addr, rx)
 }
@@ -77,7 +77,7 @@ fn a_full_queue_drops_and_counts_and_the_end_frame_says_so() {
     );
     // The recorder comes up: the four queued ones and an end frame that counts the drops.
     let l = TcpListener::bind(addr).unwrap();
-    let (tx, rx) = channel();
+    let (tx, rx) = sync_channel(crate::RECEIVE_QUEUE);
     spawn_link_listener(l, tx, |e| e).unwrap();
     let c = link.close(Duration::from_secs(5));
     assert_eq!((c.written, c.end_sent, c.unsent_at_close), (4, true, 0));
@@ -101,7 +101,7 @@ fn connects_when_the_listener_comes_up_later() {
         link.send(&datagram(i));
     }
     std::thread::sleep(Duration::from_millis(400));
-    let (tx, rx) = channel();
+    let (tx, rx) = sync_channel(crate::RECEIVE_QUEUE);
     spawn_link_listener(TcpListener::bind(addr).unwrap(), tx, |e| e).unwrap();
     for i in 100..200 {
         link.send(&datagram(i));

@@ -42,6 +42,8 @@ struct Driver {
     waiting_since: Instant,
     /// Rejected datagrams by what they claim to be (the verifier counts by reason).
     rejected_by_kind: BTreeMap<&'static str, u64>,
+    /// What was rejected lately, for one log line per interval.
+    rejected: net::RejectTally,
 }
 
 /// What a rejected datagram claims to be, from its unverified body: for the summary's rows.
@@ -81,6 +83,7 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
         up_at: Instant::now(),
         waiting_since: Instant::now(),
         rejected_by_kind: BTreeMap::new(),
+        rejected: net::RejectTally::new(net::REJECT_LOG_EVERY),
     };
     tracing::info!("payload up");
     while !stop.load(Ordering::Relaxed) {
@@ -95,6 +98,7 @@ pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
             "counters": driver.core.counters(),
             "decisions_sent": driver.decisions_sent,
             "rejected_by_kind": driver.rejected_by_kind,
+            "receive_queue_dropped": driver.radio.queue_dropped(),
             "link": format!("{:?}", driver.link.stats()),
             "recorder_link": recorder_link,
         });
@@ -168,12 +172,15 @@ impl Driver {
                     tracing::debug!(sender = header.sender, kind = ?other.kind(), "ignored")
                 }
                 Err(reject) => {
-                    tracing::warn!(%reject, "datagram rejected");
+                    self.rejected.note(reject);
                     *self.rejected_by_kind.entry(kind_of(bytes)).or_default() += 1;
                 }
             }
         }
         self.core.set_rejections(*self.verifier.counters());
+        if let Some(line) = self.rejected.take_due() {
+            tracing::warn!("{line}");
+        }
     }
 
     fn flush(&mut self) -> Result<()> {

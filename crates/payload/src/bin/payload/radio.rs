@@ -3,7 +3,7 @@
 //! loop, which handles them at its next wake-up (at the latest the next plant sample).
 
 use std::net::{SocketAddr, SocketAddrV4, UdpSocket};
-use std::sync::mpsc::{Receiver, channel};
+use std::sync::mpsc::Receiver;
 
 use anyhow::{Context, Result};
 
@@ -24,12 +24,22 @@ pub struct Radio {
     uplink_socket: UdpSocket,
     uplink: SocketAddrV4,
     recorder: Option<net::RecorderLink>,
+    /// Datagrams dropped at the mesh and downlink sockets because the main loop's queue was full.
+    queue_dropped: [std::sync::Arc<std::sync::atomic::AtomicU64>; 2],
 }
 
 impl Radio {
+    /// Datagrams dropped so far because the main loop's queue was full (a flood).
+    pub fn queue_dropped(&self) -> u64 {
+        self.queue_dropped
+            .iter()
+            .map(|d| d.load(std::sync::atomic::Ordering::Relaxed))
+            .sum()
+    }
+
     /// Opens every socket and starts the receiving threads.
     pub fn open(args: &FlyArgs) -> Result<(Self, Receiver<Inbound>)> {
-        let (tx, rx) = channel();
+        let (tx, rx) = net::receive_queue();
         let (mesh, mesh_rx, mesh_dest) = match args.radio_addr()? {
             RadioAddr::Air(air) => {
                 let s =
@@ -44,11 +54,13 @@ impl Radio {
                 (s, r, SocketAddr::V4(group))
             }
         };
-        net::spawn_receiver("radio", mesh_rx, tx.clone(), |b, _| Inbound::Radio(b))?;
+        let mesh_dropped =
+            net::spawn_receiver("radio", mesh_rx, tx.clone(), |b, _| Inbound::Radio(b))?;
         let (downlink_group, uplink) = args.groups()?;
         let downlink = net::multicast_receiver(downlink_group, args.interface)
             .with_context(|| format!("joining the GCS group {downlink_group}"))?;
-        net::spawn_receiver("downlink", downlink, tx, |b, _| Inbound::Gcs(b))?;
+        let downlink_dropped =
+            net::spawn_receiver("downlink", downlink, tx, |b, _| Inbound::Gcs(b))?;
         let uplink_socket = net::multicast_sender(args.interface).context("uplink socket")?;
         Ok((
             Self {
@@ -57,6 +69,7 @@ impl Radio {
                 uplink_socket,
                 uplink,
                 recorder: args.recorder.map(net::RecorderLink::connect).transpose()?,
+                queue_dropped: [mesh_dropped, downlink_dropped],
             },
             rx,
         ))
