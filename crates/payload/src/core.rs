@@ -13,6 +13,7 @@ use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
 use crate::config::{GcsSilencePolicy, PayloadConfig};
 use crate::guidance;
 use crate::mission::{Mission, Rates};
+use crate::navigator::{Navigator, Replan, Steer};
 use crate::output::{Event, Transmit};
 
 /// Loop settings used until the GCS sends a mission (the paper's HIL values).
@@ -62,6 +63,10 @@ pub struct Payload {
     last_command_seq: Option<u32>,
     duplicate_id_seen: bool,
     last_decision_mode: Option<avoid::DecisionMode>,
+    /// The route layer: the waypoint the desired velocity points at, and stuck detection.
+    navigator: Navigator,
+    /// The route layer's word on the current command (Mission and Recover only).
+    steer: Option<Steer>,
     /// Heights of the last samples while landing (see `settled_on_ground`).
     ground_window: VecDeque<f64>,
     /// Heights of the last [`ALTITUDE_WINDOW`] samples (see `at_altitude`).
@@ -102,6 +107,8 @@ impl Payload {
             last_command_seq: None,
             duplicate_id_seen: false,
             last_decision_mode: None,
+            navigator: Navigator::default(),
+            steer: None,
             ground_window: VecDeque::with_capacity(LANDING_WINDOW),
             altitude_window: VecDeque::with_capacity(ALTITUDE_WINDOW),
             counters: PayloadCounters::default(),
@@ -365,6 +372,7 @@ impl Payload {
                 }
                 self.land_point = mission.launch_point;
                 self.mission = Some(mission);
+                self.navigator.reset();
                 self.events.push_back(Event::MissionAccepted { mission_id });
                 true
             }
@@ -500,6 +508,7 @@ impl Payload {
         let velocity = DVec3::from(state.velocity);
         let max_speed = self.avoid_params().max_speed_mps;
         let (climb, cruise, gains) = (self.climb_rate(), self.cruise_altitude(), self.config.gains);
+        self.steer = None;
         let desired = match self.mode {
             UavMode::Ground | UavMode::Landed | UavMode::Failsafe => return DVec3::ZERO,
             UavMode::Launch => {
@@ -511,23 +520,31 @@ impl Payload {
                     .mission
                     .as_ref()
                     .map_or(self.hold_point.truncate(), |m| m.route.target());
-                guidance::fly_to(position, target, cruise, max_speed, climb, gains)
+                self.route_to(now_s, position, target).extend(guidance::vertical(
+                    position.z, cruise, climb, gains,
+                ))
             }
             UavMode::Recover => {
-                guidance::fly_to(position, self.land_point, cruise, max_speed, climb, gains)
+                let home = self.land_point;
+                self.route_to(now_s, position, home)
+                    .extend(guidance::vertical(position.z, cruise, climb, gains))
             }
             UavMode::Hold => {
                 let h = self.hold_point;
                 guidance::fly_to(position, h.truncate(), h.z, max_speed, climb, gains)
             }
-            UavMode::Land => guidance::fly_to(
-                position,
-                self.land_point,
-                TOUCHDOWN_TARGET_Z,
-                max_speed,
-                climb,
-                gains,
-            ),
+            UavMode::Land => {
+                // Descend only over the pad: a UAV pushed off it by a dodge holds its height
+                // and re-centres first, so it touches down within the arrival radius.
+                let over_pad = position.truncate().distance(self.land_point)
+                    <= self.config.arrival_radius_m;
+                let altitude = if over_pad {
+                    TOUCHDOWN_TARGET_Z
+                } else {
+                    position.z
+                };
+                guidance::fly_to(position, self.land_point, altitude, max_speed, climb, gains)
+            }
         };
         if !self.airborne() {
             return desired;
@@ -563,8 +580,46 @@ impl Payload {
         self.events.push_back(Event::Decision {
             t_s: now_s,
             decision: Box::new(decision),
+            route: self.steer,
         });
         chosen
+    }
+
+    /// The route layer's horizontal desired velocity towards `goal`: at the waypoint of the
+    /// planned route, full speed until near the goal. Reports new routes and being stuck.
+    fn route_to(&mut self, now_s: f64, position: DVec3, goal: DVec2) -> DVec2 {
+        let max_speed = self.avoid_params().max_speed_mps;
+        let gains = self.config.gains;
+        let here = position.truncate();
+        let Some(mission) = self.mission.as_mut() else {
+            return guidance::towards(here, goal, max_speed, gains);
+        };
+        let (steer, planned) = self.navigator.steer(
+            now_s,
+            here,
+            goal,
+            self.config.arrival_radius_m,
+            &mut mission.roadmap,
+        );
+        if let Some(p) = planned {
+            if let Replan::Stuck { stalled_s, times } = p.why {
+                self.events.push_back(Event::Stuck {
+                    t_s: now_s,
+                    at: here.to_array(),
+                    goal: goal.to_array(),
+                    stalled_s,
+                    times,
+                });
+            }
+            self.events.push_back(Event::Route {
+                t_s: now_s,
+                why: p.why,
+                kind: p.path.kind,
+                waypoints: p.path.waypoints.iter().map(|w| w.to_array()).collect(),
+            });
+        }
+        self.steer = Some(steer);
+        guidance::along(here, steer.waypoint, steer.remaining_m, max_speed, gains)
     }
 
     fn priority(&self) -> u8 {

@@ -30,6 +30,23 @@ pub fn towards(position: DVec2, target: DVec2, max_speed: f64, gains: Gains) -> 
     offset / distance * (distance * gains.horizontal_per_s).min(max_speed)
 }
 
+/// Horizontal velocity towards `waypoint` on a route with `remaining_m` to go: full speed
+/// through intermediate waypoints, slowing down only near the end of the route.
+pub fn along(
+    position: DVec2,
+    waypoint: DVec2,
+    remaining_m: f64,
+    max_speed: f64,
+    gains: Gains,
+) -> DVec2 {
+    let offset = waypoint - position;
+    let distance = offset.length();
+    if distance < 1e-9 {
+        return DVec2::ZERO;
+    }
+    offset / distance * (remaining_m.max(distance) * gains.horizontal_per_s).min(max_speed)
+}
+
 /// Vertical speed towards `altitude`, at most `climb_rate` up or down.
 pub fn vertical(z: f64, altitude: f64, climb_rate: f64, gains: Gains) -> f64 {
     ((altitude - z) * gains.vertical_per_s).clamp(-climb_rate, climb_rate)
@@ -66,6 +83,15 @@ mod tests {
             towards(DVec2::ONE, DVec2::ONE, 5.0, Gains::default()),
             DVec2::ZERO
         );
+    }
+
+    #[test]
+    fn on_a_route_it_slows_down_only_near_the_end() {
+        let g = Gains::default();
+        let corner = along(DVec2::ZERO, DVec2::new(0.0, 2.0), 100.0, 5.0, g);
+        assert!((corner - DVec2::new(0.0, 5.0)).length() < 1e-12);
+        let end = along(DVec2::ZERO, DVec2::new(0.0, 2.0), 2.0, 5.0, g);
+        assert!((end - DVec2::new(0.0, 1.0)).length() < 1e-12);
     }
 
     #[test]

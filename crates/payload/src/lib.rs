@@ -28,12 +28,18 @@ mod config;
 mod core;
 mod guidance;
 mod mission;
+mod navigator;
 mod output;
+mod progress;
+mod roadmap;
 mod route;
 
 pub use crate::config::{GcsSilencePolicy, PayloadConfig};
 pub use crate::core::{Payload, PayloadError};
 pub use crate::guidance::Gains;
 pub use crate::mission::{Mission, MissionError, Rates, obstacle_from_wire, variant_from_wire};
+pub use crate::navigator::{Navigator, Planned, Replan, Steer};
 pub use crate::output::{Event, Transmit};
+pub use crate::progress::{PROGRESS_STEP_M, Progress, STUCK_AFTER_S};
+pub use crate::roadmap::{Path, PathKind, ROUTE_CLEARANCE_M, Roadmap, path_length};
 pub use crate::route::RouteFollower;

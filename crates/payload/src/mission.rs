@@ -4,6 +4,7 @@ use glam::DVec2;
 use proto::gcs_to_uav::MissionParams;
 use thiserror::Error;
 
+use crate::roadmap::Roadmap;
 use crate::route::RouteFollower;
 
 /// Why a mission from the GCS was refused (the UAV keeps its previous mission).
@@ -38,6 +39,8 @@ pub struct Mission {
     pub avoid: avoid::Params,
     /// Preprocessed obstacles (expanded, decomposed into convex pieces).
     pub obstacles: avoid::Obstacles,
+    /// The obstacles as the route layer plans around them.
+    pub roadmap: Roadmap,
     /// Where the UAV is in its route.
     pub route: RouteFollower,
     /// Where to recover to and land.
@@ -82,12 +85,21 @@ impl Mission {
         let shapes: Vec<avoid::ObstacleShape> =
             params.obstacles.iter().map(obstacle_from_wire).collect();
         let obstacles = avoid::Obstacles::new(&shapes, &avoid)?;
+        let circles: Vec<(DVec2, f64)> = shapes
+            .iter()
+            .filter_map(|s| match s {
+                avoid::ObstacleShape::Circle { center, radius_m } => Some((*center, *radius_m)),
+                avoid::ObstacleShape::Polygon { .. } => None,
+            })
+            .collect();
+        let roadmap = Roadmap::new(&obstacles, &circles);
         let launch_point = DVec2::from(params.launch_point);
         let route = RouteFollower::new(&params.route, params.route_mode, launch_point);
         Ok(Self {
             params,
             avoid,
             obstacles,
+            roadmap,
             route,
             launch_point,
         })

@@ -2,6 +2,9 @@
 
 use proto::uav_to_uav::UavMode;
 
+use crate::navigator::{Replan, Steer};
+use crate::roadmap::PathKind;
+
 /// Something for the driver to send.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Transmit {
@@ -22,6 +25,34 @@ pub enum Event {
         t_s: f64,
         /// The trace of the decision.
         decision: Box<avoid::Decision>,
+        /// The route layer's waypoint and progress behind the desired velocity (in Mission
+        /// and Recover; `None` in the other modes).
+        route: Option<Steer>,
+    },
+    /// The route layer planned a route to the goal.
+    Route {
+        /// Sim time.
+        t_s: f64,
+        /// Why it planned.
+        why: Replan,
+        /// What kind of route it found.
+        kind: PathKind,
+        /// The waypoints after the UAV's position, the last one the goal `[x, y]`.
+        waypoints: Vec<[f64; 2]>,
+    },
+    /// No progress towards the goal for a while: the UAV is stuck (the `Route` event that
+    /// follows says what it does about it).
+    Stuck {
+        /// Sim time.
+        t_s: f64,
+        /// Where it is `[x, y]`.
+        at: [f64; 2],
+        /// The goal it makes no progress towards `[x, y]`.
+        goal: [f64; 2],
+        /// Seconds without progress.
+        stalled_s: f64,
+        /// Times stuck on this goal so far.
+        times: u32,
     },
     /// The flight mode changed.
     ModeChanged {

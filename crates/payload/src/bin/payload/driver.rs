@@ -208,7 +208,7 @@ impl Driver {
         }
         while let Some(event) = self.core.poll_event() {
             match event {
-                Event::Decision { t_s, decision } => {
+                Event::Decision { t_s, decision, .. } => {
                     let trace = proto::uav_to_recorder::DecisionTrace {
                         t_s,
                         json: serde_json::to_string(&decision)?,
@@ -220,6 +220,19 @@ impl Driver {
                 Event::ModeChanged { t_s, from, to } => {
                     tracing::info!(t_s, ?from, ?to, "mode")
                 }
+                Event::Stuck {
+                    t_s,
+                    at,
+                    goal,
+                    stalled_s,
+                    times,
+                } => tracing::warn!(t_s, ?at, ?goal, stalled_s, times, "stuck: no progress"),
+                Event::Route {
+                    t_s,
+                    why,
+                    kind,
+                    waypoints,
+                } => tracing::info!(t_s, ?why, ?kind, ?waypoints, "route planned"),
                 Event::DuplicateId { t_s, sender } => tracing::error!(
                     t_s,
                     sender,
