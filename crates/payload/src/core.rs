@@ -33,6 +33,8 @@ const LANDING_WINDOW: usize = 10;
 const ALTITUDE_WINDOW: usize = 20;
 /// Landing aims a little below ground so the plant's ground clamp ends the descent briskly.
 const TOUCHDOWN_TARGET_Z: f64 = -0.5;
+/// Downward speed commanded once landed (m/s): see `command`.
+const LANDED_PRESS_MPS: f64 = 0.5;
 
 /// Why a payload could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -510,7 +512,10 @@ impl Payload {
         let (climb, cruise, gains) = (self.climb_rate(), self.cruise_altitude(), self.config.gains);
         self.steer = None;
         let desired = match self.mode {
-            UavMode::Ground | UavMode::Landed | UavMode::Failsafe => return DVec3::ZERO,
+            UavMode::Ground | UavMode::Failsafe => return DVec3::ZERO,
+            // A noisy height can say "on the ground" a few centimetres early: pressing on
+            // gently (the ground holds it) completes the touchdown instead of hovering there.
+            UavMode::Landed => return DVec3::new(0.0, 0.0, -LANDED_PRESS_MPS),
             UavMode::Launch => {
                 let hold = self.hold_point.truncate();
                 guidance::fly_to(position, hold, cruise, max_speed, climb, gains)

@@ -9,10 +9,12 @@
 
 use glam::DVec2;
 
-/// How far outside the avoidance's expanded obstacles (R plus margin) the route runs (m): a
-/// desired velocity exactly on an expanded boundary is on a cone's edge, which the VO may
-/// refuse; a little room keeps the route's legs outside every cone.
-pub const ROUTE_CLEARANCE_M: f64 = 2.0;
+/// How far outside the avoidance's expanded obstacles (R plus margin) the route runs (m). A
+/// route on the expanded boundary leaves no room there: two UAVs meeting head-on on it must
+/// both turn right, and the one on the obstacle's side cannot (in the random campaign such
+/// routes round a central circle brought pairs to 11 m). Half the planning width is the
+/// share of a head-on pass each UAV takes.
+pub const ROUTE_CLEARANCE_M: f64 = 10.0;
 /// Sides of the polygon that stands for a circle (circumscribed, so it contains the circle).
 const CIRCLE_SIDES: usize = 16;
 /// Geometric tolerance (m).
@@ -230,6 +232,11 @@ impl Roadmap {
         self.regions.iter().all(|r| !r.blocks(a, b))
     }
 
+    /// How deep `p` lies in the regions (m; 0 when outside all of them).
+    fn depth(&self, p: DVec2) -> f64 {
+        self.regions.iter().map(|r| r.depth(p)).fold(0.0, f64::max)
+    }
+
     /// True when `p` lies inside some region.
     pub fn inside(&self, p: DVec2) -> bool {
         self.regions.iter().any(|r| r.depth(p) > EPS)
@@ -263,20 +270,24 @@ impl Roadmap {
     /// The shortest path from `start` to `goal` that crosses no region, avoiding the nodes
     /// listed in `banned` (e.g. the corner at which the UAV got stuck) when it can.
     pub fn plan(&mut self, start: DVec2, goal: DVec2, banned: &[DVec2]) -> Path {
-        if self.visible(start, goal) {
+        // A goal within the route's clearance band is reachable (the VO allows it); a deeper
+        // one is not: the route ends at its nearest free point (then heads for the goal).
+        let reachable_goal = self.depth(goal) <= ROUTE_CLEARANCE_M;
+        if reachable_goal && self.visible(start, goal) {
             return Path {
                 waypoints: vec![goal],
                 kind: PathKind::Direct,
             };
         }
-        if let Some(w) = self.shortest(start, goal, banned) {
+        if reachable_goal && let Some(w) = self.shortest(start, goal, banned) {
             return Path {
                 waypoints: w,
                 kind: PathKind::AroundObstacles,
             };
         }
         let free_start = self.nearest_free_point(start);
-        if free_start != start
+        if reachable_goal
+            && free_start != start
             && let Some(w) = self.shortest(free_start, goal, banned)
         {
             let mut waypoints = vec![free_start];
