@@ -525,9 +525,8 @@ impl Payload {
                     .mission
                     .as_ref()
                     .map_or(self.hold_point.truncate(), |m| m.route.target());
-                self.route_to(now_s, position, target).extend(guidance::vertical(
-                    position.z, cruise, climb, gains,
-                ))
+                self.route_to(now_s, position, target)
+                    .extend(guidance::vertical(position.z, cruise, climb, gains))
             }
             UavMode::Recover => {
                 let home = self.land_point;
@@ -541,8 +540,8 @@ impl Payload {
             UavMode::Land => {
                 // Descend only over the pad: a UAV pushed off it by a dodge holds its height
                 // and re-centres first, so it touches down within the arrival radius.
-                let over_pad = position.truncate().distance(self.land_point)
-                    <= self.config.arrival_radius_m;
+                let over_pad =
+                    position.truncate().distance(self.land_point) <= self.config.arrival_radius_m;
                 let altitude = if over_pad {
                     TOUCHDOWN_TARGET_Z
                 } else {

@@ -23,6 +23,46 @@
 //! and resume. Rates come from the mission (defaults: command 4 Hz, heartbeat 1 Hz; state samples
 //! arrive at the plant's 10 Hz). Recover lands automatically on arrival at the launch point (like
 //! PX4's return-to-launch); a `Land` command lands where the UAV is.
+//!
+//! # The route layer
+//!
+//! The velocity obstacle (`avoid`) is the local layer: it keeps the UAV clear of neighbours and
+//! obstacles for the next seconds, but by itself it stops in front of a broad wall and never
+//! leaves a concave pocket. Above it, in Mission and Recover, a route layer chooses the point
+//! the desired velocity aims at (like the roadmaps of RVO2's examples):
+//!
+//! * **Roadmap** ([`Roadmap`]): the mission's obstacles as convex regions — the avoidance's
+//!   expanded convex pieces (width R + margin, so non-convex polygons are covered piece by
+//!   piece) and circles as circumscribed 16-gons of radius r + R + margin — each pushed out
+//!   by [`ROUTE_CLEARANCE_M`] more, so that two UAVs meeting head-on on a route leave room to
+//!   both pass on the right. The nodes are the regions' corners outside every other region;
+//!   edges join corners that see each other (a segment that crosses no region's interior).
+//! * **Plan**: straight to the goal when the line is clear, else Dijkstra's shortest path on
+//!   the visibility graph with start and goal joined to the corners they see. Built once per
+//!   mission, lazily on the first route that needs it. Planned again on a new goal (the next
+//!   waypoint, or the launch point to recover to), when no waypoint of the route is in sight
+//!   any more (a dodge took the UAV round a corner), and when stuck.
+//! * **Start or goal inside a region**: a leg that starts (or ends) inside a region is allowed
+//!   as long as it never gets deeper in it than its end, i.e. it leaves by the way out. A goal
+//!   deeper than the clearance band (within R of an obstacle: the avoidance would never let
+//!   the UAV arrive) is replaced by its nearest free point, and the route ends with the goal
+//!   itself, so the UAV gets as close as the VO allows. If nothing connects, the route is the
+//!   straight line and the VO alone keeps the UAV safe ([`PathKind::Unreachable`]).
+//! * **Following** ([`Navigator`]): each command aims at the farthest waypoint of the route in
+//!   sight (line-of-sight pulling), at full speed until the remaining route length is short
+//!   ([`along`]); the VO then turns that into the command as before.
+//! * **Stuck** ([`Progress`]): no shrinking of the remaining route length by
+//!   [`PROGRESS_STEP_M`] for [`STUCK_AFTER_S`] is being stuck. The UAV then plans again without
+//!   the corner it was heading for (the other way round), or, on a straight leg (blocked by
+//!   neighbours), side-steps 30 m ahead at 60° to the right (then alternately left). Both are
+//!   reported: [`Event::Stuck`], [`Event::Route`], and the route layer's waypoint and
+//!   seconds without progress ride with every [`Event::Decision`] (`route`).
+//!
+//! Landing: the UAV descends only within the arrival radius of its pad; pushed off it by a
+//! dodge it holds its height and re-centres first, so it touches down within the arrival radius
+//! (the judge's `landed_off_pad` tolerance is 10 m). Once landed it keeps pressing gently on
+//! the ground: a noisy height can report touchdown a few centimetres early, and the judge
+//! counts a UAV hovering above 0.2 m as not on the ground.
 
 mod config;
 mod core;
@@ -36,7 +76,7 @@ mod route;
 
 pub use crate::config::{GcsSilencePolicy, PayloadConfig};
 pub use crate::core::{Payload, PayloadError};
-pub use crate::guidance::Gains;
+pub use crate::guidance::{Gains, along};
 pub use crate::mission::{Mission, MissionError, Rates, obstacle_from_wire, variant_from_wire};
 pub use crate::navigator::{Navigator, Planned, Replan, Steer};
 pub use crate::output::{Event, Transmit};

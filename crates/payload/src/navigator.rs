@@ -190,8 +190,8 @@ impl Navigator {
             self.banned.clear();
             return self.replan(why, position, goal, roadmap);
         }
-        let towards = (self.waypoints.first().copied().unwrap_or(goal) - position)
-            .normalize_or(DVec2::X);
+        let towards =
+            (self.waypoints.first().copied().unwrap_or(goal) - position).normalize_or(DVec2::X);
         let sign = if self.times_stuck % 2 == 1 { -1.0 } else { 1.0 };
         let step = towards.rotate(DVec2::from_angle(sign * SIDE_STEP_ANGLE_RAD)) * SIDE_STEP_M;
         let candidates = [position + step, position + step.reflect_about(towards)];

@@ -17,6 +17,10 @@ use glam::DVec2;
 pub const ROUTE_CLEARANCE_M: f64 = 10.0;
 /// Sides of the polygon that stands for a circle (circumscribed, so it contains the circle).
 const CIRCLE_SIDES: usize = 16;
+/// How far into a region a leg may reach (m), or deeper than its end inside one: see
+/// `Region::blocks`. Far less than [`ROUTE_CLEARANCE_M`], so legs stay outside the VO's
+/// expanded obstacles.
+const DEPTH_TOLERANCE_M: f64 = 1.0;
 /// Geometric tolerance (m).
 const EPS: f64 = 1e-6;
 
@@ -104,28 +108,32 @@ impl Region {
             return false;
         }
         let (da, db) = (self.depth(a), self.depth(b));
-        if da <= EPS && db <= EPS {
+        if da <= DEPTH_TOLERANCE_M && db <= DEPTH_TOLERANCE_M {
             return self.crosses_interior(a, b);
         }
-        // The depth along a segment is concave: it peaks at an end iff it falls from there.
+        // The depth along a segment is concave, so it stays below its value at an end plus
+        // the slope there (per whole segment): a leg that leaves along the boundary (slope
+        // about 0, either sign from one command to the next) must not flicker in and out.
         let dir = b - a;
-        let falls_from_a = da > EPS && self.depth_slope(a, dir) <= EPS;
-        let falls_from_b = db > EPS && self.depth_slope(b, -dir) <= EPS;
+        let falls_from_a = da > DEPTH_TOLERANCE_M && self.depth_slope(a, dir) <= DEPTH_TOLERANCE_M;
+        let falls_from_b = db > DEPTH_TOLERANCE_M && self.depth_slope(b, -dir) <= DEPTH_TOLERANCE_M;
         !(falls_from_a || falls_from_b)
     }
 
-    /// Cyrus–Beck clipping against the planes shrunk by the tolerance: a positive length left
-    /// inside means the segment crosses the interior (touching an edge or corner does not).
+    /// Cyrus–Beck clipping against the planes shrunk by [`DEPTH_TOLERANCE_M`]: a positive
+    /// length left inside means the segment crosses the interior. Touching an edge or corner
+    /// does not, nor does cutting a corner by less than the tolerance: a UAV a little off a
+    /// leg that wraps round a corner still sees the corner's waypoint.
     fn crosses_interior(&self, a: DVec2, b: DVec2) -> bool {
         let dir = b - a;
         let len = dir.length();
         if len < EPS {
-            return self.depth(a) > EPS;
+            return self.depth(a) > DEPTH_TOLERANCE_M;
         }
         let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
         for &(n, d) in &self.planes {
             let denom = n.dot(dir);
-            let num = d - EPS - n.dot(a);
+            let num = d - DEPTH_TOLERANCE_M - n.dot(a);
             if denom.abs() < 1e-15 {
                 if num < 0.0 {
                     return false;
@@ -345,12 +353,9 @@ impl Roadmap {
             }
         }
         loop {
-            let Some(u) = (0..=n)
+            let u = (0..=n)
                 .filter(|&i| !done[i] && dist[i].is_finite())
-                .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
-            else {
-                return None;
-            };
+                .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))?;
             if u == n {
                 break;
             }

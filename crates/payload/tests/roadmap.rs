@@ -107,8 +107,8 @@ fn routes_round_a_wall_an_l_a_u_and_a_star_keep_the_planning_width() {
             );
             // Shortest: at most the way round the obstacle's circumscribed circle.
             let length = path_length(start, &p.waypoints);
-            let circle = 2.0 * (200.0_f64.powi(2) - 110.0_f64.powi(2)).sqrt()
-                + 110.0 * std::f64::consts::PI;
+            let circle =
+                2.0 * (200.0_f64.powi(2) - 110.0_f64.powi(2)).sqrt() + 110.0 * std::f64::consts::PI;
             assert!(length <= circle, "{angle_deg}°: {length} m");
         }
     }
@@ -138,7 +138,10 @@ fn a_goal_inside_an_expanded_obstacle_ends_at_the_nearest_free_point() {
     assert_eq!(p.waypoints[n - 1], goal);
     let free = p.waypoints[n - 2];
     assert!(!map.inside(free));
-    assert!((free.x - (20.0 + 18.0 + ROUTE_CLEARANCE_M)).abs() < 0.5, "{free}");
+    assert!(
+        (free.x - (20.0 + 18.0 + ROUTE_CLEARANCE_M)).abs() < 0.5,
+        "{free}"
+    );
     assert!(free.y.abs() < 0.5, "{free}");
 }
 
