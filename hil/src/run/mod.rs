@@ -238,6 +238,7 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
         let mut fatal = false;
         let mut gcs_done = false;
         let mut restart_gcs = false;
+        let mut plant_done = false;
         for p in procs.iter_mut() {
             let Some(status) = p.poll() else { continue };
             match p.role {
@@ -289,6 +290,9 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
                         format!("the payload process of UAV {id} died ({status})"),
                     ));
                 }
+                // The plant ends by itself at the scenario's end: that is the end of the run
+                // (the GCS, which stops at the same sim time, may only be a moment behind).
+                Role::Plant if status.success() => plant_done = true,
                 Role::Plant | Role::Recorder => {
                     let msg = format!(
                         "{} (pid {}) died: {status}; its log ends:\n{}",
@@ -329,7 +333,7 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
             notes.push("stopped by a signal (Ctrl-C) before the end".into());
             break;
         }
-        if gcs_done || fatal {
+        if gcs_done || plant_done || fatal {
             break;
         }
         if started.elapsed() > budget {
