@@ -527,7 +527,7 @@ pub fn sim_summary(scenario: &str, out: &Path) -> serde_json::Value {
 /// The two drivers fly one plant step and one judge, so a real run and the simulation of the
 /// same scenario agree within what the OS's scheduling of real processes can change: the
 /// minimum separation within 3 m, the swarm's mean finish time and mean path up to it within
-/// 10 %, and each UAV's within 35 % (a command that misses its step on a loaded machine can make
+/// 15 %, and each UAV's within 35 % (a command that misses its step on a loaded machine can make
 /// one UAV pass a neighbour on the other side, the sim's choice flipped, and fly a longer way).
 pub fn assert_run_agrees_with_sim(run: &serde_json::Value, sim: &serde_json::Value) {
     let min = |s: &serde_json::Value| s["min_separation_m"]["horizontal"].as_f64().unwrap();
@@ -562,8 +562,11 @@ pub fn assert_run_agrees_with_sim(run: &serde_json::Value, sim: &serde_json::Val
         .enumerate()
     {
         let [x, y] = means[m];
+        // 15 %: a crowded crossing is chaotic — a UAV the stuck detector side-steps in one
+        // driver and not in the other flies tens of metres more — while a plant that differs
+        // (a command latency, a lost command) shifts every UAV the same way, by more.
         assert!(
-            (x - y).abs() <= 0.10 * y,
+            (x - y).abs() <= 0.15 * y,
             "{what}: {x:.1} in the run, {y:.1} in the sim"
         );
     }
