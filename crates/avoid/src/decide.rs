@@ -10,7 +10,7 @@ use crate::gather::{
     Active, Agent, Neighbour, gather_neighbours, gather_obstacles, phys_time, valid_radius,
 };
 use crate::obstacles::Obstacles;
-use crate::params::Params;
+use crate::params::{Params, Resolved};
 
 /// Reusable buffers, so that repeated decisions do not allocate (see [`decide_with`]).
 #[derive(Clone, Debug, Default)]
@@ -157,20 +157,15 @@ pub fn decide_with(
         for c in cands.iter_mut() {
             c.cost = c.v.distance_squared(vd);
         }
-        cands.push(Cand {
-            v: first,
-            cost: first.distance_squared(vd),
-        });
+        // Stopping (as nearly as the acceleration limit allows) is clear of every obstacle the
+        // UAV is not already too close to: a candidate for the fallback's safety-first rule.
+        let stop = reach.project(DVec2::ZERO);
+        cands.extend([first, stop].map(|v| Cand {
+            v,
+            cost: v.distance_squared(vd),
+        }));
         decision.mode = DecisionMode::NoAdmissibleVelocity;
-        chosen = fallback(
-            cands,
-            active,
-            &ctx,
-            &reach,
-            rp.side_rule,
-            &mut decision,
-            &admissible,
-        );
+        chosen = fallback(cands, active, &ctx, &reach, &rp, &mut decision, &admissible);
     } else if decision.intruders > 0 {
         decision.mode = DecisionMode::Separating;
     } else if chosen != Some(first) {
@@ -258,18 +253,19 @@ fn search(
     best.map(|b| b.v)
 }
 
-/// No admissible candidate: relax the side rule, else take the longest time to collision.
+/// No admissible candidate: relax the side rule, else take the longest time to collision
+/// among the velocities safest from the obstacles (see [`ObstacleSafety`]).
 fn fallback(
     cands: &[Cand],
     active: &[Active],
     ctx: &Ctx<'_>,
     reach: &Reach,
-    side_rule: bool,
+    rp: &Resolved,
     decision: &mut Decision,
     admissible: &impl Fn(DVec2, bool, &[Active]) -> bool,
 ) -> Option<DVec2> {
     let mut best: Option<Cand> = None;
-    if side_rule {
+    if rp.side_rule {
         for c in cands {
             if best.is_none_or(|b| c.cost < b.cost) && admissible(c.v, true, active) {
                 best = Some(*c);
@@ -280,7 +276,19 @@ fn fallback(
             return Some(b.v);
         }
     }
+    // Safety first: obstacles never make way, so a velocity less safe from them than the best
+    // level some candidate reaches does not count at all (time -inf, which also keeps the
+    // local search out of it); the times to collision rank the rest.
+    let safety = ObstacleSafety::new(active, ctx, rp);
+    let level = cands
+        .iter()
+        .map(|c| safety.level(c.v))
+        .min()
+        .unwrap_or(Level::Unsafe);
     let time = |v: DVec2| {
+        if safety.level(v) > level {
+            return f64::NEG_INFINITY;
+        }
         active
             .iter()
             .map(|a| phys_time(a, v, ctx))
@@ -305,6 +313,63 @@ fn fallback(
         time_to_collision_s: best_t.is_finite().then_some(best_t),
     });
     best_v
+}
+
+/// How safe a velocity is from the static obstacles, best first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Level {
+    /// Outside every obstacle's velocity obstacle (`obstacle_tau_s`).
+    Clear,
+    /// Inside one, but the UAV can still brake before the safe width: the obstacle is further
+    /// in time than a stop at the acceleration limit begun one command period from now.
+    CanBrake,
+    /// Neither.
+    Unsafe,
+}
+
+/// The fallback's safety-first rule for obstacles.
+struct ObstacleSafety<'a> {
+    active: &'a [Active],
+    ctx: &'a Ctx<'a>,
+    period: f64,
+    dv: f64,
+}
+
+impl<'a> ObstacleSafety<'a> {
+    fn new(active: &'a [Active], ctx: &'a Ctx<'a>, rp: &Resolved) -> Self {
+        Self {
+            active,
+            ctx,
+            period: rp.period,
+            dv: rp.dv,
+        }
+    }
+
+    fn obstacles(&self) -> impl Iterator<Item = &Active> {
+        self.active
+            .iter()
+            .filter(|a| matches!(a.source, Source::Obstacle { .. }))
+    }
+
+    fn level(&self, v: DVec2) -> Level {
+        if self
+            .obstacles()
+            .all(|a| !a.shape.forbids(v, self.ctx, false))
+        {
+            return Level::Clear;
+        }
+        let first = self
+            .obstacles()
+            .map(|a| phys_time(a, v, self.ctx))
+            .fold(f64::INFINITY, f64::min);
+        // Time to stop at the limit is |v| / a = period * |v| / dv (0 when unlimited).
+        let braking_s = self.period * (1.0 + v.length() / self.dv);
+        if first > braking_s {
+            Level::CanBrake
+        } else {
+            Level::Unsafe
+        }
+    }
 }
 
 /// The candidates are sparse (cone edges, a ring of 16 directions), so the best of them can fall

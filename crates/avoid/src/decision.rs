@@ -37,7 +37,10 @@ pub enum Fallback {
     },
     /// Every candidate enters some cone; the reachable velocity whose earliest loss of the
     /// safe distance (assuming everybody keeps its velocity) comes last was taken: the best
-    /// candidate (the cheaper on ties), refined by a local search.
+    /// candidate (the cheaper on ties), refined by a local search. Safety first: if any
+    /// candidate (stopping is one) keeps clear of every obstacle's cone, only those count;
+    /// else, if any can still brake before an obstacle's safe width (a stop at the
+    /// acceleration limit begun one command period later), only those.
     LongestTimeToCollision {
         /// That earliest time, `None` if the chosen velocity never loses the safe distance
         /// (it only violates a margin or a keep-apart speed).

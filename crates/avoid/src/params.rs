@@ -177,6 +177,7 @@ impl Params {
             margin: nonneg(self.margin_m, d.margin_m),
             vmax,
             dv: accel * period,
+            period,
             range_sq: range * range,
             height: nonneg(self.max_height_diff_m, d.max_height_diff_m),
             variant: self.variant,
@@ -195,6 +196,8 @@ pub(crate) struct Resolved {
     pub vmax: f64,
     /// Largest velocity change in one command period (may be infinite).
     pub dv: f64,
+    /// The command period (s).
+    pub period: f64,
     pub range_sq: f64,
     pub height: f64,
     pub variant: Variant,

@@ -190,3 +190,57 @@ fn invalid_own_state_holds() {
         assert_eq!(d.chosen, DVec3::ZERO, "hold: {d:?}");
     }
 }
+
+/// A wall across the way the longest time to collision would go: the fallback takes a velocity
+/// clear of the wall's cone (stopping is one) when one is reachable, else one from which the
+/// UAV can still brake before the wall.
+#[test]
+fn longest_time_to_collision_never_heads_into_an_obstacle() {
+    let nbs = converging_ring();
+    for accel in [f64::INFINITY, 2.0] {
+        let p = Params {
+            max_accel_mps2: accel,
+            ..Params::default()
+        };
+        let va = DVec2::new(1.0, 0.5);
+        let own = agent(DVec2::ZERO, va);
+        let desired = DVec3::new(5.0, 0.0, 0.0);
+        let free = decide(&p, &own, desired, &nbs, &Obstacles::empty());
+        let escape = free.chosen.truncate().normalize();
+        // A 200 m wide, 20 m thick wall 25 m out along the escape, square to it.
+        let (along, across) = (escape, escape.perp());
+        let corner = |a: f64, c: f64| along * a + across * c;
+        let wall = ObstacleShape::Polygon {
+            vertices: vec![
+                corner(25.0, -100.0),
+                corner(45.0, -100.0),
+                corner(45.0, 100.0),
+                corner(25.0, 100.0),
+            ],
+        };
+        let obstacles = Obstacles::new(&[wall], &p).unwrap();
+        let d = decide(&p, &own, desired, &nbs, &obstacles);
+        assert_command_sane(&p, &d);
+        assert!(
+            matches!(d.fallback, Some(Fallback::LongestTimeToCollision { .. })),
+            "{d:?}"
+        );
+        let wall = d
+            .constraints
+            .iter()
+            .find(|c| matches!(c.source, Source::Obstacle { .. }));
+        if accel.is_infinite() {
+            // Stopping is reachable, so the command keeps clear of the wall's cone.
+            assert!(wall.is_none_or(|c| !c.violated), "{d:?}");
+            // Without the rule the escape heads for the wall.
+            let towards = |d: &avoid::Decision| d.chosen.truncate().dot(along);
+            assert!(towards(&d) < towards(&free), "{d:?}");
+        } else {
+            // Nothing clear of the cone is reachable: the UAV can still brake before the wall.
+            let v = d.chosen.truncate().length();
+            let braking_s = p.command_period_s + v / accel;
+            let wall_s = wall.and_then(|c| c.time_to_collision_chosen_s);
+            assert!(wall_s.is_none_or(|t| t > braking_s), "{d:?}");
+        }
+    }
+}

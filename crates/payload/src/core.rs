@@ -12,9 +12,12 @@ use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
 
 use crate::config::{GcsSilencePolicy, PayloadConfig};
 use crate::guidance;
+use crate::make_way::MakeWay;
 use crate::mission::{Mission, Rates};
 use crate::navigator::{Navigator, Replan, Steer};
 use crate::output::{Event, Transmit};
+use crate::position_filter::PositionFilter;
+use crate::velocity_loop::VelocityLoop;
 
 /// Loop settings used until the GCS sends a mission (the paper's HIL values).
 pub const DEFAULT_RATES: Rates = Rates {
@@ -35,6 +38,16 @@ const ALTITUDE_WINDOW: usize = 20;
 const TOUCHDOWN_TARGET_Z: f64 = -0.5;
 /// Downward speed commanded once landed (m/s): see `command`.
 const LANDED_PRESS_MPS: f64 = 0.5;
+/// Below this height a landing UAV no longer teaches the velocity loop about the wind (m).
+const LAND_WIND_FLOOR_M: f64 = 2.0;
+
+/// What the guidance and avoidance want flown.
+enum Wanted {
+    /// A velocity over the ground: the velocity loop cancels the wind.
+    Ground(DVec3),
+    /// A command as it is (on the ground, in failsafe).
+    Air(DVec3),
+}
 
 /// Why a payload could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -69,6 +82,12 @@ pub struct Payload {
     navigator: Navigator,
     /// The route layer's word on the current command (Mission and Recover only).
     steer: Option<Steer>,
+    /// Holding at its goal, whether it steps aside for a neighbour.
+    make_way: MakeWay,
+    /// Wind estimate: chosen ground velocities become air-relative commands.
+    velocity_loop: VelocityLoop,
+    /// GPS fixes blended with the velocity: the position every loop flies by.
+    position_filter: PositionFilter,
     /// Heights of the last samples while landing (see `settled_on_ground`).
     ground_window: VecDeque<f64>,
     /// Heights of the last [`ALTITUDE_WINDOW`] samples (see `at_altitude`).
@@ -111,6 +130,9 @@ impl Payload {
             last_decision_mode: None,
             navigator: Navigator::default(),
             steer: None,
+            make_way: MakeWay::default(),
+            velocity_loop: VelocityLoop::default(),
+            position_filter: PositionFilter::default(),
             ground_window: VecDeque::with_capacity(LANDING_WINDOW),
             altitude_window: VecDeque::with_capacity(ALTITUDE_WINDOW),
             counters: PayloadCounters::default(),
@@ -152,6 +174,7 @@ impl Payload {
     /// A state sample from the plant (sim time `now_s`, normally `sample.t_s`).
     pub fn handle_state(&mut self, now_s: f64, sample: StateSample) {
         self.counters.states_received += 1;
+        let sample = self.position_filter.filter(sample);
         if self.state.is_none() {
             self.hold_point = DVec3::from(sample.position);
             self.land_point = self.hold_point.truncate();
@@ -162,6 +185,10 @@ impl Payload {
             self.altitude_window.pop_front();
         }
         self.altitude_window.push_back(sample.position[2]);
+        let max_wind = self.avoid_params().max_speed_mps;
+        let in_wind = self.wind_acts();
+        self.velocity_loop
+            .observe(sample.t_s, DVec3::from(sample.velocity), in_wind, max_wind);
         if self.mode == UavMode::Failsafe {
             let back = self.resume_mode;
             self.set_mode(now_s, back);
@@ -274,6 +301,16 @@ impl Payload {
         self.position().z > self.config.ground_height_m
     }
 
+    /// Whether the wind moves the UAV now, as far as the velocity loop should learn from it:
+    /// in flight, but not in the last metres of a landing, where the ground holds it.
+    fn wind_acts(&self) -> bool {
+        match self.mode {
+            UavMode::Launch | UavMode::Mission | UavMode::Recover | UavMode::Hold => true,
+            UavMode::Land => self.position().z > LAND_WIND_FLOOR_M,
+            UavMode::Ground | UavMode::Landed | UavMode::Failsafe => false,
+        }
+    }
+
     /// At the cruise altitude on the mean height of the last samples (all there are, up to
     /// [`ALTITUDE_WINDOW`]): with an exact plant the same as the latest sample within the
     /// tolerance once the climb has ended.
@@ -384,6 +421,7 @@ impl Payload {
                 self.land_point = mission.launch_point;
                 self.mission = Some(mission);
                 self.navigator.reset();
+                self.make_way.reset();
                 self.events.push_back(Event::MissionAccepted { mission_id });
                 true
             }
@@ -510,10 +548,21 @@ impl Payload {
         }
     }
 
-    /// The velocity command: guidance for the phase, then the avoidance while airborne.
+    /// The velocity command: guidance for the phase, the avoidance while airborne, then the
+    /// velocity loop's wind correction.
     fn command(&mut self, now_s: f64) -> DVec3 {
+        match self.wanted(now_s) {
+            Wanted::Ground(v) => self.velocity_loop.command_for(v),
+            Wanted::Air(v) => {
+                self.velocity_loop.sent_raw(v);
+                v
+            }
+        }
+    }
+
+    fn wanted(&mut self, now_s: f64) -> Wanted {
         let Some(state) = self.state.as_ref() else {
-            return DVec3::ZERO;
+            return Wanted::Air(DVec3::ZERO);
         };
         let position = DVec3::from(state.position);
         let velocity = DVec3::from(state.velocity);
@@ -521,19 +570,16 @@ impl Payload {
         let (climb, cruise, gains) = (self.climb_rate(), self.cruise_altitude(), self.config.gains);
         self.steer = None;
         let desired = match self.mode {
-            UavMode::Ground | UavMode::Failsafe => return DVec3::ZERO,
+            UavMode::Ground | UavMode::Failsafe => return Wanted::Air(DVec3::ZERO),
             // A noisy height can say "on the ground" a few centimetres early: pressing on
             // gently (the ground holds it) completes the touchdown instead of hovering there.
-            UavMode::Landed => return DVec3::new(0.0, 0.0, -LANDED_PRESS_MPS),
+            UavMode::Landed => return Wanted::Air(DVec3::new(0.0, 0.0, -LANDED_PRESS_MPS)),
             UavMode::Launch => {
                 let hold = self.hold_point.truncate();
                 guidance::fly_to(position, hold, cruise, max_speed, climb, gains)
             }
             UavMode::Mission => {
-                let target = self
-                    .mission
-                    .as_ref()
-                    .map_or(self.hold_point.truncate(), |m| m.route.target());
+                let target = self.mission_target(now_s, position.truncate());
                 self.route_to(now_s, position, target)
                     .extend(guidance::vertical(position.z, cruise, climb, gains))
             }
@@ -560,14 +606,21 @@ impl Payload {
             }
         };
         if !self.airborne() {
-            return desired;
+            // Taking off, the wind acts as soon as the UAV rises; on the ground (a touchdown)
+            // it does not, and a wind correction would slide the UAV along the ground.
+            return match self.mode {
+                UavMode::Launch => Wanted::Ground(desired),
+                _ => Wanted::Air(desired),
+            };
         }
         // Half the mission's safe distance each: the pair keeps `safe_distance_m` (r_A + r_B).
         let radius_m = self.avoid_params().safe_distance_m / 2.0;
         let own = avoid::Agent {
             id: self.config.id,
             position,
-            velocity,
+            // The acceleration limit applies to the command: centred on the ground velocity
+            // the last command asked for, not on the measurement (see `velocity_loop`).
+            velocity: self.velocity_loop.intended_ground(velocity.z),
             priority: self.priority(),
             radius_m,
         };
@@ -595,7 +648,31 @@ impl Payload {
             decision: Box::new(decision),
             route: self.steer,
         });
-        chosen
+        Wanted::Ground(chosen)
+    }
+
+    /// Where the mission wants the UAV: its route's waypoint, or, holding at the goal of a
+    /// finished `goto`, where it makes way for a neighbour (see `make_way`).
+    fn mission_target(&mut self, now_s: f64, here: DVec2) -> DVec2 {
+        let Some(mission) = self.mission.as_ref() else {
+            return self.hold_point.truncate();
+        };
+        let goal = mission.route.target();
+        if !mission.route.arrived() {
+            self.make_way.reset();
+            return goal;
+        }
+        let safe_m = mission.avoid.safe_distance_m;
+        let neighbours = self.fusion.neighbours(now_s).map(|(e, _)| e);
+        let y = self.make_way.hold(now_s, here, goal, safe_m, neighbours);
+        if let Some(for_id) = y.started_for {
+            self.events.push_back(Event::MakingWay {
+                t_s: now_s,
+                for_id,
+                hold: y.hold.to_array(),
+            });
+        }
+        y.hold
     }
 
     /// The route layer's horizontal desired velocity towards `goal`: at the waypoint of the
@@ -651,6 +728,10 @@ impl Payload {
         }
         if self.gcs_silent {
             bits |= status::GCS_SILENT;
+        }
+        let arrived = self.mission.as_ref().is_some_and(|m| m.route.arrived());
+        if self.mode == UavMode::Mission && arrived {
+            bits |= status::ARRIVED;
         }
         match self.last_decision_mode {
             Some(avoid::DecisionMode::NoAdmissibleVelocity) => {

@@ -58,6 +58,30 @@
 //!   reported: [`Event::Stuck`], [`Event::Route`], and the route layer's waypoint and
 //!   seconds without progress ride with every [`Event::Decision`] (`route`).
 //!
+//! # Making way
+//!
+//! A UAV that has finished its `goto` and holds at its goal steps aside ([`MakeWay`]) when a
+//! neighbour still in its mission, near its own waypoint and not arrived, may need the spot:
+//! heartbeats carry each UAV's distance to its waypoint and `status::ARRIVED`. Reported as
+//! [`Event::MakingWay`].
+//!
+//! # The position filter
+//!
+//! Every loop flies by [`PositionFilter`]'s estimate, not the raw GPS fix: the position
+//! predicted with the reported velocity, pulled towards each fix by [`FIX_GAIN`] (about a
+//! quarter of the fix's noise is left). Heartbeats carry the same estimate.
+//!
+//! # The velocity loop
+//!
+//! The plant adds the wind to the command, so a velocity the avoidance chose over the ground is
+//! not what the autopilot should be told. [`VelocityLoop`] estimates the horizontal wind from
+//! the measured ground velocity and a first-order model of the response to the last command
+//! (time constants [`WIND_TIME_CONSTANT_S`], [`RESPONSE_TIME_CONSTANT_S`]), sends the chosen
+//! ground velocity less the wind, and gives the avoidance the ground velocity it asked for last
+//! as the centre of its acceleration limit (the limit belongs to the command, not to the
+//! measurement). The VO thus plans over the ground within the speed limit, and the airframe is
+//! assumed to fly that plus the wind.
+//!
 //! Landing: the UAV descends only within the arrival radius of its pad; pushed off it by a
 //! dodge it holds its height and re-centres first, so it touches down within the arrival radius
 //! (the judge's `landed_off_pad` tolerance is 10 m). Once landed it keeps pressing gently on
@@ -67,19 +91,25 @@
 mod config;
 mod core;
 mod guidance;
+mod make_way;
 mod mission;
 mod navigator;
 mod output;
+mod position_filter;
 mod progress;
 mod roadmap;
 mod route;
+mod velocity_loop;
 
 pub use crate::config::{GcsSilencePolicy, PayloadConfig};
 pub use crate::core::{DEFAULT_RATES, Payload, PayloadError};
 pub use crate::guidance::{Gains, along};
+pub use crate::make_way::{MakeWay, NEAR_WAYPOINT_FACTOR, STEP_ASIDE_FACTOR, YIELD_S, Yield};
 pub use crate::mission::{Mission, MissionError, Rates, obstacle_from_wire, variant_from_wire};
 pub use crate::navigator::{Navigator, Planned, Replan, Steer};
 pub use crate::output::{Event, Transmit};
+pub use crate::position_filter::{FIX_GAIN, PositionFilter};
 pub use crate::progress::{PROGRESS_STEP_M, Progress, STUCK_AFTER_S};
 pub use crate::roadmap::{Path, PathKind, ROUTE_CLEARANCE_M, Roadmap, path_length};
 pub use crate::route::RouteFollower;
+pub use crate::velocity_loop::{RESPONSE_TIME_CONSTANT_S, VelocityLoop, WIND_TIME_CONSTANT_S};

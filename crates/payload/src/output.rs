@@ -54,6 +54,16 @@ pub enum Event {
         /// Times stuck on this goal so far.
         times: u32,
     },
+    /// Holding at its goal, the UAV steps aside for a neighbour that needs to get near it
+    /// (see `make_way`).
+    MakingWay {
+        /// Sim time.
+        t_s: f64,
+        /// The neighbour it makes way for.
+        for_id: u32,
+        /// Where it holds meanwhile `[x, y]`.
+        hold: [f64; 2],
+    },
     /// The flight mode changed.
     ModeChanged {
         /// Sim time.

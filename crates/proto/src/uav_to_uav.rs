@@ -38,6 +38,9 @@ pub mod status {
     pub const GCS_SILENT: u32 = 1 << 3;
     /// The UAV is separating from a neighbour closer than the safe distance.
     pub const SEPARATING: u32 = 1 << 4;
+    /// The UAV has flown its `goto` route and holds at its goal (it makes way for neighbours
+    /// that still need to get near it, and no arrived UAV makes way for it).
+    pub const ARRIVED: u32 = 1 << 5;
 }
 
 /// One UAV's state in a heartbeat: every field of the paper's Table 2, plus priority.
