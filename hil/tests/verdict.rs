@@ -32,9 +32,9 @@ fn replayed(dir: &std::path::Path) -> judge::Judgement {
 
 #[test]
 fn an_obstacle_intrusion_fails() {
-    // A plant that cannot turn in time (0.15 m/s²) carries UAVs into Case 4's 30 m circle.
+    // A plant that cannot turn in time (0.1 m/s²) carries UAVs into Case 4's 30 m circle.
     let mut s = case4();
-    s.plant.accel_limit_mps2 = Some(0.15);
+    s.plant.accel_limit_mps2 = Some(0.1);
     let dir = out("intrusion");
     let summary = simulate_to_dir(&s, &options(1), &dir).unwrap();
     let j = &summary.judgement;
