@@ -2,44 +2,15 @@
 //! UAV gives way, holds its height while off the pad, re-centres and lands within the arrival
 //! radius (the judge's `landed_off_pad` tolerance is wider, 10 m).
 
+mod common;
+
 use payload::{Event, Payload, PayloadConfig, Transmit};
-use proto::gcs_to_uav::{AvoidanceParams, Command, GcsCommand, MissionParams, RouteMode, Target};
+use proto::gcs_to_uav::{Command, GcsCommand, Target};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::{Entry, Heartbeat, UavMode};
 
 const ID: u32 = 5;
 const T: f64 = 0.1;
-
-fn mission() -> MissionParams {
-    MissionParams {
-        mission_id: 1,
-        uav_id: ID,
-        launch_point: [0.0, 0.0],
-        route: vec![[40.0, 0.0]],
-        route_mode: RouteMode::Goto,
-        patrol_cycles: 1,
-        priority: 2,
-        avoidance: AvoidanceParams {
-            safe_distance_m: 15.0,
-            margin_m: 3.0,
-            max_speed_mps: 5.0,
-            max_accel_mps2: 2.0,
-            max_range_m: 75.0,
-            max_height_diff_m: 10.0,
-            obstacle_tau_s: 20.0,
-            obstacle_range_m: 100.0,
-            variant: 0,
-        },
-        cruise_altitude_m: 20.0,
-        climb_rate_mps: 2.0,
-        heartbeat_hz: 1.0,
-        sample_hz: 10.0,
-        command_hz: 4.0,
-        heartbeat_max_age_s: 3.0,
-        gcs_silence_s: 1000.0,
-        obstacles: vec![],
-    }
-}
 
 fn neighbour(position: [f64; 3], velocity: [f64; 3], t_s: f64) -> Heartbeat {
     Heartbeat {
@@ -93,7 +64,11 @@ fn a_uav_dodging_while_it_descends_lands_on_its_pad() {
         );
         match uav.mode() {
             UavMode::Ground if uav.mission().is_none() => {
-                send(&mut uav, t, Command::Params(mission()));
+                send(
+                    &mut uav,
+                    t,
+                    Command::Params(common::goto_mission(ID, vec![[40.0, 0.0]])),
+                );
                 send(&mut uav, t, Command::Launch);
             }
             UavMode::Launch if uav.status().at_altitude => send(&mut uav, t, Command::StartMission),

@@ -3,8 +3,10 @@
 //! holder is not threatened, the neighbour may not approach). The holder steps aside for the
 //! neighbour, says so, and goes back once the neighbour reports it has arrived.
 
+mod common;
+
 use payload::{Event, Payload, PayloadConfig, Transmit, YIELD_S};
-use proto::gcs_to_uav::{AvoidanceParams, Command, GcsCommand, MissionParams, RouteMode, Target};
+use proto::gcs_to_uav::{Command, GcsCommand, Target};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
 
@@ -13,37 +15,6 @@ const T: f64 = 0.1;
 const GOAL: [f64; 2] = [40.0, 0.0];
 /// Where the neighbour waits, 18 m from the holder's goal; its waypoint is 2 m from that goal.
 const WAITING: [f64; 2] = [58.0, 0.0];
-
-fn mission() -> MissionParams {
-    MissionParams {
-        mission_id: 1,
-        uav_id: ID,
-        launch_point: [0.0, 0.0],
-        route: vec![GOAL],
-        route_mode: RouteMode::Goto,
-        patrol_cycles: 1,
-        priority: 2,
-        avoidance: AvoidanceParams {
-            safe_distance_m: 15.0,
-            margin_m: 3.0,
-            max_speed_mps: 5.0,
-            max_accel_mps2: 2.0,
-            max_range_m: 75.0,
-            max_height_diff_m: 10.0,
-            obstacle_tau_s: 20.0,
-            obstacle_range_m: 100.0,
-            variant: 0,
-        },
-        cruise_altitude_m: 20.0,
-        climb_rate_mps: 2.0,
-        heartbeat_hz: 1.0,
-        sample_hz: 10.0,
-        command_hz: 4.0,
-        heartbeat_max_age_s: 3.0,
-        gcs_silence_s: 1000.0,
-        obstacles: vec![],
-    }
-}
 
 fn waiting_neighbour(t_s: f64, arrived: bool) -> Heartbeat {
     Heartbeat {
@@ -95,7 +66,11 @@ fn a_holder_steps_aside_for_a_neighbour_that_needs_its_spot_and_comes_back() {
         );
         match uav.mode() {
             UavMode::Ground if uav.mission().is_none() => {
-                send(&mut uav, t, Command::Params(mission()));
+                send(
+                    &mut uav,
+                    t,
+                    Command::Params(common::goto_mission(ID, vec![GOAL])),
+                );
                 send(&mut uav, t, Command::Launch);
             }
             UavMode::Launch if uav.status().at_altitude => send(&mut uav, t, Command::StartMission),
