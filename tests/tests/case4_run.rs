@@ -1,6 +1,6 @@
 //! Paper Case 4 (seven UAVs crossing a 200 m circle past a 30 m obstacle) as real processes:
 //! every UAV reaches its target, no pair comes closer than the safe distance and none enters
-//! the obstacle's safety circle; and the run agrees with `hil sim` of the same scenario.
+//! the obstacle's safety circle; and the run lies within the spread of `hil sim`s of the same scenario.
 
 mod common;
 
@@ -52,6 +52,7 @@ fn case4_under_hil_run_arrives_without_violation() {
         );
     }
     let sim_out = common::out_dir("case4-sim");
-    common::assert_run_agrees_with_sim(&s, &common::sim_summary("paper-case4", &sim_out));
+    let sims = common::sim_spread::sim_spread("paper-case4", &sim_out);
+    common::sim_spread::assert_run_within_sims(&s, &sims);
     let _ = std::fs::remove_dir_all(&sim_out);
 }

@@ -214,11 +214,10 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
             "JSON messages Python could not parse"
         );
     }
-    // The same scenario in `hil sim`: one plant step and one judge, so the two agree.
+    // The same scenario in `hil sim`: one plant step and one judge, so the run is one more
+    // draw of the sims' spread.
     let sim_out = common::out_dir("crossing-sim");
-    common::assert_run_agrees_with_sim(
-        &s,
-        &common::sim_summary(scenario::DEFAULT_SCENARIO, &sim_out),
-    );
+    let sims = common::sim_spread::sim_spread(scenario::DEFAULT_SCENARIO, &sim_out);
+    common::sim_spread::assert_run_within_sims(&s, &sims);
     let _ = std::fs::remove_dir_all(&sim_out);
 }

@@ -4,6 +4,7 @@
 
 mod air;
 mod pacing;
+mod recorder_pacing;
 
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
@@ -83,6 +84,8 @@ pub struct PlantCounters {
     pub air_queue_dropped: u64,
     /// How long the plant waited for late payloads (see [`pacing`]).
     pub pacing: pacing::PacingCounters,
+    /// How long the plant waited for the recorder (see [`recorder_pacing`]).
+    pub recorder_pacing: recorder_pacing::RecorderPacingCounters,
 }
 
 /// Runs the plant until SIGINT/SIGTERM or the scenario's duration.
@@ -132,7 +135,8 @@ pub fn run(args: PlantArgs) -> Result<()> {
     };
     let mut counters = PlantCounters::default();
     let wall_period = Duration::from_secs_f64(world.sample_period_s() / args.speed);
-    // Moves later by every wait for a late payload: sim time slips instead of catching up.
+    // Moves later by every wait for a late payload or the recorder: sim time slips instead of
+    // catching up.
     let mut schedule_origin = Instant::now();
     let command_period_s =
         (1.0 / scenario.params.command_hz).max(1.0 / payload::DEFAULT_RATES.command_hz);
@@ -168,6 +172,12 @@ pub fn run(args: PlantArgs) -> Result<()> {
             &mut counters,
             &mut last_command_s,
         );
+        if let Some(link) = &tap.link {
+            schedule_origin += recorder_pacing::wait_for_recorder(
+                || link.backlog(),
+                &mut counters.recorder_pacing,
+            );
+        }
         while let Ok((bytes, src)) = air_inbox.try_recv() {
             for r in air.receive(bytes, src, &mut world) {
                 tap.send(&Message::Air(r), None);

@@ -400,10 +400,11 @@ fn write_processes(
 }
 
 /// Stops everything: payloads and GCS first, then the plant, the recorder last (so it records
-/// what the others sent until the end). The recorder gets longer: it drains its links' backlog
-/// (bounded by its own drain deadline) before it finishes the file.
+/// what the others sent until the end). Each sender may take up to `net::CLOSE_WITHIN` to hand
+/// its link's backlog to a recorder that is behind (the grace covers it); the recorder gets
+/// longer: it drains its links (bounded by its own drain deadline) before it finishes the file.
 fn shut_down(procs: &mut [Proc]) {
-    let grace = Duration::from_secs(5);
+    let grace = net::CLOSE_WITHIN + Duration::from_secs(5);
     let recorder_grace = Duration::from_secs(60);
     for stage in [&[Role::Gcs][..], &[Role::Plant][..], &[Role::Recorder][..]] {
         let in_stage = |p: &Proc| match p.role {

@@ -54,6 +54,7 @@ pub fn verdict_from_recording(
     }
     notes.extend(plant_lateness(&files));
     notes.extend(plant_pacing(&files));
+    notes.extend(recorder_pacing(&files));
     for (reason, n) in &a.rejected {
         notes.push(format!(
             "{n} datagram(s) rejected by the recorder: {reason}"
@@ -102,6 +103,21 @@ fn plant_pacing(files: &[(String, serde_json::Value)]) -> Option<String> {
     (waits > 0).then(|| {
         format!(
             "the plant waited {waits} time(s), {waited_s:.1} s of wall time in all, for payloads the machine had not run in time (sim time slipped behind --speed instead of leaving them behind); it gave up on a payload {gave_up} time(s)"
+        )
+    })
+}
+
+/// How often the plant waited for a recorder that had fallen behind (nothing is lost: sim time
+/// slipped instead).
+fn recorder_pacing(files: &[(String, serde_json::Value)]) -> Option<String> {
+    let (_, plant) = files.iter().find(|(name, _)| name == "plant.json")?;
+    let pacing = &plant["recorder_pacing"];
+    let waits = pacing["waits"].as_u64().unwrap_or(0);
+    let waited_s = pacing["waited_wall_s"].as_f64().unwrap_or(0.0);
+    let max = pacing["max_backlog"].as_u64().unwrap_or(0);
+    (waits > 0).then(|| {
+        format!(
+            "the plant waited {waits} time(s), {waited_s:.1} s of wall time in all, for the recorder (at most {max} frames behind; sim time slipped behind --speed instead of the recording losing the end)"
         )
     })
 }

@@ -7,6 +7,8 @@
 
 #![allow(dead_code)] // each test file uses its own subset
 
+pub mod sim_spread;
+
 use std::collections::BTreeMap;
 use std::fs::{self, File};
 use std::net::UdpSocket;
@@ -505,69 +507,4 @@ pub fn pid_of(procs: &serde_json::Value, name: &str) -> i32 {
 /// The latest log time (sim time, s) among recorded messages; 0 for none.
 pub fn latest_log_time_s(messages: &[record::RecordedMessage]) -> f64 {
     messages.iter().map(|m| m.log_time_ns).max().unwrap_or(0) as f64 / 1e9
-}
-
-/// `hil sim SCENARIO --out OUT` with the same binary, and its summary.
-pub fn sim_summary(scenario: &str, out: &Path) -> serde_json::Value {
-    let b = bins();
-    let status = Command::new(&b.hil)
-        .args(["sim", scenario, "--out"])
-        .arg(out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .expect("running hil sim");
-    assert!(
-        status.code().is_some(),
-        "hil sim {scenario} crashed: {status}"
-    );
-    summary(out)
-}
-
-/// The two drivers fly one plant step and one judge, so a real run and the simulation of the
-/// same scenario agree within what the OS's scheduling of real processes can change: the
-/// minimum separation within 3 m, the swarm's mean finish time and mean path up to it within
-/// 15 %, and each UAV's within 35 % (a command that misses its step on a loaded machine can make
-/// one UAV pass a neighbour on the other side, the sim's choice flipped, and fly a longer way).
-pub fn assert_run_agrees_with_sim(run: &serde_json::Value, sim: &serde_json::Value) {
-    let min = |s: &serde_json::Value| s["min_separation_m"]["horizontal"].as_f64().unwrap();
-    let (r, s) = (min(run), min(sim));
-    assert!(
-        (r - s).abs() <= 3.0,
-        "minimum separation: run {r:.1} m, sim {s:.1} m"
-    );
-    let uavs = |s: &serde_json::Value| s["uavs"].as_array().cloned().unwrap_or_default();
-    let (ru, su) = (uavs(run), uavs(sim));
-    assert_eq!(ru.len(), su.len());
-    let mut means = [[0.0; 2]; 2];
-    for (a, b) in ru.iter().zip(&su) {
-        assert_eq!(a["id"], b["id"]);
-        let id = &a["id"];
-        let f = |u: &serde_json::Value, k: &str| {
-            u[k].as_f64()
-                .unwrap_or_else(|| panic!("UAV {id} has no {k}: {u:#}"))
-        };
-        for (m, key) in ["finished_at_s", "path_to_finish_m"].iter().enumerate() {
-            let (x, y) = (f(a, key), f(b, key));
-            assert!(
-                (x - y).abs() <= 0.35 * y,
-                "UAV {id}: {key} {x:.1} in the run, {y:.1} in the sim"
-            );
-            means[m][0] += x / ru.len() as f64;
-            means[m][1] += y / ru.len() as f64;
-        }
-    }
-    for (m, what) in ["mean finish time (s)", "mean path to finish (m)"]
-        .iter()
-        .enumerate()
-    {
-        let [x, y] = means[m];
-        // 15 %: a crowded crossing is chaotic — a UAV the stuck detector side-steps in one
-        // driver and not in the other flies tens of metres more — while a plant that differs
-        // (a command latency, a lost command) shifts every UAV the same way, by more.
-        assert!(
-            (x - y).abs() <= 0.15 * y,
-            "{what}: {x:.1} in the run, {y:.1} in the sim"
-        );
-    }
 }

@@ -1,5 +1,7 @@
 //! The sending side: [`RecorderLink`] queues datagrams for a writer thread, so a slow or absent
 //! recorder never blocks the caller's loop; what does not fit in the queue is dropped and counted.
+//! The recorder's acknowledgements say how much of it the recorder has taken
+//! ([`RecorderLink::backlog`]), so a process that must not outrun the recorder can wait for it.
 
 use std::collections::VecDeque;
 use std::io::{BufWriter, Write};
@@ -10,13 +12,16 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use super::acks::spawn_ack_reader;
 use super::{EndClaims, write_data, write_end};
 
 /// Frames a link holds while the recorder is slow or not there yet (≈ an hour of a payload's
 /// traffic, minutes of the plant's at 10×).
 pub const QUEUE_FRAMES: usize = 1 << 18;
-/// How long [`RecorderLink::close`] (and drop) may take: below `hil run`'s 5 s grace.
-pub const CLOSE_WITHIN: Duration = Duration::from_secs(3);
+/// How long [`RecorderLink::close`] (and drop) may take: below `hil run`'s 25 s grace. On a
+/// loaded machine the recorder may need seconds to take a backlog; an unreachable recorder ends
+/// the close at once.
+pub const CLOSE_WITHIN: Duration = Duration::from_secs(20);
 const CONNECT_TIMEOUT: Duration = Duration::from_millis(500);
 const MAX_BACKOFF: Duration = Duration::from_millis(500);
 
@@ -33,6 +38,8 @@ pub struct LinkCounters {
     pub dropped_oversize: u64,
     /// Connections made after the first (the recorder went away and came back).
     pub reconnects: u64,
+    /// Data frames the recorder acknowledged having taken.
+    pub acknowledged: u64,
     /// Still queued when the close deadline passed (never written).
     pub unsent_at_close: u64,
     /// Whether the end frame was written.
@@ -47,6 +54,8 @@ struct Counts {
     dropped_oversize: AtomicU64,
     reconnects: AtomicU64,
     end_sent: AtomicU64,
+    /// Frames written and acknowledged by the recorder (see [`super::acks`]).
+    acked: Arc<AtomicU64>,
 }
 
 struct Queue {
@@ -119,6 +128,16 @@ impl RecorderLink {
         }
     }
 
+    /// Datagrams given to the link that the recorder has not taken yet: queued, in flight, or
+    /// in the socket buffers. Dropped ones are not counted.
+    pub fn backlog(&self) -> u64 {
+        let c = &self.shared.counts;
+        let get = |a: &AtomicU64| a.load(Ordering::Relaxed);
+        get(&c.given)
+            .saturating_sub(get(&c.dropped_queue_full) + get(&c.dropped_oversize))
+            .saturating_sub(get(&c.acked))
+    }
+
     /// The counters so far.
     pub fn counters(&self) -> LinkCounters {
         let c = &self.shared.counts;
@@ -135,6 +154,7 @@ impl RecorderLink {
             dropped_queue_full: dq,
             dropped_oversize: dov,
             reconnects: get(&c.reconnects),
+            acknowledged: get(&c.acked).min(written),
             unsent_at_close: if self.writer.is_none() {
                 given.saturating_sub(written + dq + dov)
             } else {
@@ -176,6 +196,8 @@ struct Writer {
     addr: SocketAddr,
     shared: Arc<Shared>,
     stream: Option<BufWriter<TcpStream>>,
+    /// Ends when the current connection's acknowledgement reader has.
+    acks_done: Option<Receiver<()>>,
     connected_once: bool,
     /// Taken from the queue, not yet written (kept across a reconnect).
     batch: VecDeque<Vec<u8>>,
@@ -187,6 +209,7 @@ impl Writer {
             addr,
             shared,
             stream: None,
+            acks_done: None,
             connected_once: false,
             batch: VecDeque::new(),
         }
@@ -209,6 +232,10 @@ impl Writer {
             }
             if self.stream.is_none() {
                 if !self.connect(deadline) {
+                    if deadline.is_some() {
+                        // Closing and the recorder is not there: nothing more can reach it.
+                        break;
+                    }
                     let mut pause = backoff;
                     if let Some(d) = deadline {
                         pause = pause.min(d.saturating_duration_since(Instant::now()));
@@ -226,9 +253,15 @@ impl Writer {
             }
             self.write_batch(deadline);
         }
-        if let Some(Ok(s)) = self.stream.take().map(BufWriter::into_inner) {
-            let _ = s.shutdown(Shutdown::Both);
+        self.disconnect();
+    }
+
+    /// Ends the connection, for every handle of it (the acknowledgement reader's too).
+    fn disconnect(&mut self) {
+        if let Some(s) = self.stream.take() {
+            let _ = s.get_ref().shutdown(Shutdown::Both);
         }
+        self.acks_done = None;
     }
 
     fn connect(&mut self, deadline: Option<Instant>) -> bool {
@@ -247,6 +280,8 @@ impl Writer {
                 .fetch_add(1, Ordering::Relaxed);
         }
         self.connected_once = true;
+        let written = self.shared.counts.written.load(Ordering::Relaxed);
+        self.acks_done = spawn_ack_reader(&stream, written, Arc::clone(&self.shared.counts.acked));
         self.stream = Some(BufWriter::with_capacity(64 << 10, stream));
         true
     }
@@ -269,7 +304,7 @@ impl Writer {
             {
                 drop(q);
                 if s.flush().is_err() {
-                    self.stream = None;
+                    self.disconnect();
                 }
                 return true;
             }
@@ -295,7 +330,7 @@ impl Writer {
             if write_data(stream, frame).is_err() {
                 // The frame stays in the batch and goes out again on the next connection (the
                 // recorder drops the copy if the first one arrived after all).
-                self.stream = None;
+                self.disconnect();
                 return;
             }
             self.batch.pop_front();
@@ -315,6 +350,13 @@ impl Writer {
         };
         if write_end(stream, claims).is_ok() && stream.flush().is_ok() {
             c.end_sent.store(1, Ordering::Relaxed);
+            // The recorder acknowledges the end frame and closes: wait for that (within the
+            // deadline), so the connection is not reset with its last frames unread.
+            let _ = stream.get_ref().shutdown(Shutdown::Write);
+            let deadline = lock(&self.shared.queue).closing;
+            if let (Some(done), Some(deadline)) = (&self.acks_done, deadline) {
+                let _ = done.recv_timeout(deadline.saturating_duration_since(Instant::now()));
+            }
         }
     }
 }

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc::SyncSender;
 
+use super::acks::{ACK_EVERY, AckWriter};
 use super::{Frame, FrameError, read_frame};
 
 /// Connections read at once; more are closed at once (each costs a thread).
@@ -124,6 +125,7 @@ fn read_connection<T>(
     wrap: fn(LinkEvent) -> T,
 ) -> ConnReport {
     let mut report = ConnReport::default();
+    let mut acks = AckWriter::new(&stream);
     let mut reader = BufReader::with_capacity(256 << 10, stream);
     loop {
         match read_frame(&mut reader) {
@@ -132,9 +134,14 @@ fn read_connection<T>(
                 if tx.send(wrap(LinkEvent::Data { conn, bytes })).is_err() {
                     return report;
                 }
+                // Taken: at the end of what has arrived, and now and then within a long burst.
+                if reader.buffer().is_empty() || report.frames.is_multiple_of(ACK_EVERY) {
+                    acks.ack(report.frames);
+                }
             }
             Ok(Some(Frame::End(claims))) => {
                 report.end = Some(claims);
+                acks.ack(report.frames);
                 return report;
             }
             Ok(None) => return report,

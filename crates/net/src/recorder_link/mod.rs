@@ -5,8 +5,10 @@
 //! A frame is `u32` body length (little endian), `u8` type, body. A data frame's body is one
 //! datagram (at most [`MAX_DATAGRAM`](crate::MAX_DATAGRAM) bytes); the end frame's body is
 //! `given: u64, dropped: u64` (little endian): how many datagrams the link was given and how
-//! many it dropped, so the recorder can say exactly what is missing.
+//! many it dropped, so the recorder can say exactly what is missing. The other direction carries
+//! only the recorder's acknowledgements (see [`acks`]).
 
+mod acks;
 mod client;
 mod listener;
 #[cfg(test)]

@@ -34,6 +34,8 @@ fn datagram(i: u32) -> Vec<u8> {
 #[test]
 fn frames_arrive_in_order_then_the_end_frame() {
     let (addr, rx) = listen();
+    // More than the recorder's queue holds: it is read while the link closes.
+    let reader = std::thread::spawn(move || until_closed(&rx));
     let mut link = RecorderLink::connect(addr).unwrap();
     for i in 0..20_000 {
         link.send(&datagram(i));
@@ -43,7 +45,8 @@ fn frames_arrive_in_order_then_the_end_frame() {
         (c.given, c.written, c.dropped_queue_full, c.end_sent),
         (20_000, 20_000, 0, true)
     );
-    let (data, report) = until_closed(&rx);
+    assert_eq!((c.acknowledged, link.backlog()), (20_000, 0));
+    let (data, report) = reader.join().unwrap();
     assert_eq!(data.len(), 20_000);
     assert!(
         data.iter()
@@ -56,6 +59,45 @@ fn frames_arrive_in_order_then_the_end_frame() {
     };
     assert_eq!(report.end, Some(claims));
     assert_eq!((report.frames, report.error), (20_000, None));
+}
+
+#[test]
+fn the_backlog_is_what_the_recorder_has_not_taken() {
+    // A recorder whose queue holds 16 events and is not read: TCP pushes back on the link.
+    let l = TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = l.local_addr().unwrap();
+    let (tx, rx) = sync_channel(16);
+    spawn_link_listener(l, tx, |e| e).unwrap();
+    let mut link = RecorderLink::connect(addr).unwrap();
+    let n = 50_000u64;
+    for i in 0..n {
+        link.send(&datagram(i as u32));
+    }
+    // Written as far as the socket buffers take it; most of it is not taken by the recorder.
+    let settled = |link: &RecorderLink| {
+        let mut last = link.counters().written;
+        loop {
+            std::thread::sleep(Duration::from_millis(200));
+            let now = link.counters().written;
+            if now == last {
+                return now;
+            }
+            last = now;
+        }
+    };
+    let written = settled(&link);
+    assert!(link.backlog() > n - 1024, "backlog {}", link.backlog());
+    assert!(
+        link.backlog() >= n - written,
+        "the backlog counts what is queued"
+    );
+    // The recorder catches up: everything is acknowledged, nothing is behind.
+    let reader = std::thread::spawn(move || until_closed(&rx));
+    let c = link.close(Duration::from_secs(30));
+    assert_eq!((c.written, c.acknowledged, c.end_sent), (n, n, true));
+    assert_eq!(link.backlog(), 0);
+    let (data, report) = reader.join().unwrap();
+    assert_eq!((data.len() as u64, report.frames), (n, n));
 }
 
 #[test]
