@@ -46,7 +46,7 @@ pub fn analyze(
             && let Ok(v) = m.json::<serde_json::Value>()
         {
             let reason = v["reason"].as_str().unwrap_or("unknown").to_string();
-            *rejected.entry(reason).or_default() += 1;
+            *rejected.entry(reason).or_default() += v["count"].as_u64().unwrap_or(1);
         }
     }
     let (tracks, pair_series) = tracks_and_pairs(messages, scenario);

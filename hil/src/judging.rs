@@ -36,11 +36,23 @@ impl Sink for JudgeSink<'_> {
             Recorded::Status { id, status, .. } => self.judge.status(t_s, *id, status),
             Recorded::Heartbeat { id, heartbeat, .. } => self.judge.heartbeat(t_s, *id, heartbeat),
             // A payload's rejections reach the judge through its status counters.
-            Recorded::Rejected { receiver: None, .. } => self.judge.rejected(t_s, 1),
+            Recorded::Rejected {
+                receiver: None,
+                count,
+                ..
+            } => self.judge.rejected(t_s, *count),
             _ => {}
         }
         self.inner.record(t_s, item);
     }
+}
+
+/// How many datagrams a `/net/rejected` record stands for (1 in recordings older than `count`).
+pub fn rejected_count(m: &RecordedMessage) -> u64 {
+    m.json::<serde_json::Value>()
+        .ok()
+        .and_then(|v| v["count"].as_u64())
+        .unwrap_or(1)
 }
 
 /// The UAV id in a topic such as `/uav/113/status` or `/plant/113/truth`.
@@ -68,7 +80,7 @@ pub fn feed_recording(judge: &mut Judge, messages: &[RecordedMessage]) {
     for m in order {
         let t = m.log_time_ns as f64 * 1e-9;
         if m.topic == topics::NET_REJECTED {
-            judge.rejected(t, 1);
+            judge.rejected(t, rejected_count(m));
             continue;
         }
         let Some(id) = uav_of(&m.topic) else { continue };

@@ -28,6 +28,8 @@ struct RejectedRecord<'a> {
     receiver: Option<u32>,
     reason: &'a str,
     len: usize,
+    /// Datagrams this record stands for (1, or a flood's surplus of one second and reason).
+    count: u64,
 }
 
 /// The run's scenario, as TOML, at log time 0.
@@ -249,11 +251,13 @@ impl<W: Write + Seek> Sink for McapSink<W> {
                 receiver,
                 reason,
                 bytes,
+                count,
             } => {
                 let r = RejectedRecord {
                     receiver,
                     reason: &reason,
                     len: bytes.len(),
+                    count,
                 };
                 self.json(
                     topics::NET_REJECTED,

@@ -53,7 +53,7 @@ pub static REJECTED: TopicSchema = (
     "swarm_hil.Rejected",
     LazyLock::new(|| {
         JsonSchema::from_static(
-            r#"{"type":"object","properties":{"receiver":{"type":["integer","null"]},"reason":{"type":"string"},"len":{"type":"integer"}}}"#,
+            r#"{"type":"object","properties":{"receiver":{"type":["integer","null"]},"reason":{"type":"string"},"len":{"type":"integer"},"count":{"type":"integer","description":"datagrams this record stands for: 1, or a flood's surplus of one second and reason"}}}"#,
         )
     }),
 );

@@ -75,8 +75,11 @@ pub enum Recorded<'a> {
         receiver: Option<u32>,
         /// Why (the verifier's reason).
         reason: String,
-        /// The exact datagram.
+        /// The exact datagram (the last one, when `count` > 1).
         bytes: &'a [u8],
+        /// How many datagrams this record stands for: 1, or a flood's surplus of one second
+        /// and reason (see the recorder's sampler).
+        count: u64,
     },
 }
 

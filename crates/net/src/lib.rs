@@ -20,7 +20,7 @@ pub use crate::keyfile::{KeyFileError, generate_key, read_key, write_key};
 pub use crate::layout::RunLayout;
 pub use crate::recorder_link::{
     CLOSE_WITHIN, ConnReport, EndClaims, LinkCounters, LinkEvent, MAX_CONNECTIONS, QUEUE_FRAMES,
-    RecorderLink, spawn_link_listener,
+    RecorderLink, Taken, spawn_link_listener,
 };
 pub use crate::reject_tally::{REJECT_LOG_EVERY, RejectTally};
 pub use crate::udp::{

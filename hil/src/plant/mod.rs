@@ -18,6 +18,7 @@ use link::PlantEndpoint;
 use proto::{Message, Signer};
 
 use pacing::Pacer;
+use recorder_pacing::RecorderPacer;
 
 pub use air::{AirCounters, AirEmulator};
 
@@ -141,6 +142,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
     let command_period_s =
         (1.0 / scenario.params.command_hz).max(1.0 / payload::DEFAULT_RATES.command_hz);
     let mut pacer = Pacer::new(command_period_s, world.sample_period_s());
+    let mut recorder_pacer = RecorderPacer::new(world.sample_period_s());
     tracing::info!(uavs = ids.len(), speed = args.speed, "plant up");
     let mut seqs: BTreeMap<u32, u64> = BTreeMap::new();
     let mut last_command_s: BTreeMap<u32, (f64, Instant)> = BTreeMap::new();
@@ -173,10 +175,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
             &mut last_command_s,
         );
         if let Some(link) = &tap.link {
-            schedule_origin += recorder_pacing::wait_for_recorder(
-                || link.backlog(),
-                &mut counters.recorder_pacing,
-            );
+            schedule_origin += recorder_pacer.wait(|| link.backlog());
         }
         while let Ok((bytes, src)) = air_inbox.try_recv() {
             for r in air.receive(bytes, src, &mut world) {
@@ -187,6 +186,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
         counters.steps += 1;
         air.deliver_due(&mut world, &air_socket);
         publish_states(&world, &mut endpoints, &mut tap, &mut counters, &mut seqs);
+        recorder_pacer.stepped(tap.sent);
     }
     // The payloads stop first: what they sent last is still recorded.
     drain_commands(
@@ -200,6 +200,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
     counters.late_commands = world.late_commands();
     counters.tapped = tap.sent;
     counters.pacing = pacer.counters.clone();
+    counters.recorder_pacing = recorder_pacer.counters.clone();
     counters.air_queue_dropped = air_queue_dropped.load(Ordering::Relaxed);
     counters.air = air.counters;
     // Everything tapped reaches the recorder before the counters say it was sent.

@@ -2,26 +2,31 @@
 //!
 //! The recorder takes everything over lossless links, but a machine that cannot give it its
 //! share at `--speed` (two CPU hogs, a CI runner) leaves it behind: its links' queues grow,
-//! the stop at the end cuts off what it has not taken, and the recording — the verdict's
-//! evidence — misses the last seconds. So before each step the plant looks at its own link's
-//! backlog (what the recorder has not acknowledged taking; the plant's link carries most of a
-//! run's frames and shares the recorder's one queue with every other link): above
-//! [`BACKLOG_FRAMES`] it waits until the recorder is down to half of that, for at most
-//! [`PATIENCE`] per step. Sim time slips behind `--speed`, as it does for a late payload.
+//! the stop at the end cuts off what it has not taken, and what it records late is stamped
+//! late (a heartbeat filed seconds after the states of its time reads as a UAV gone silent).
+//! So before each step the plant looks at its own link's backlog — what the recorder has not
+//! acknowledged handling; the plant's link carries most of a run's frames and shares the
+//! recorder's one queue with every other link — and lets it be at most what the plant sent in
+//! the last [`BEHIND_S`] of sim time. Above that it waits until the recorder is down to half,
+//! for at most [`PATIENCE`] per step. Sim time slips behind `--speed`, as it does for a late
+//! payload.
 
+use std::collections::VecDeque;
 use std::thread;
 use std::time::{Duration, Instant};
 
-/// Frames the recorder may be behind the plant: under a second of wall time for eight UAVs at
-/// `--speed 20`, a few steps for hundreds.
-pub const BACKLOG_FRAMES: u64 = 8192;
+/// How far (sim seconds of the plant's own traffic) the recorder may be behind.
+pub const BEHIND_S: f64 = 1.0;
+
+/// The smallest backlog ever waited for, frames (a step's worth for a few UAVs).
+const MIN_BACKLOG: u64 = 64;
 
 /// The longest the plant waits for the recorder before one step: below `net::STALL_WALL_S`
 /// (1 s), so the payloads never take the wait for a stalled plant. A recorder that stays
 /// behind gets one such wait per step, and the swarm flies at the recorder's pace.
 pub const PATIENCE: Duration = Duration::from_millis(800);
 
-const POLL: Duration = Duration::from_millis(2);
+const POLL: Duration = Duration::from_millis(1);
 
 /// What waiting for the recorder cost in a run.
 #[derive(Clone, Debug, Default, serde::Serialize)]
@@ -36,28 +41,66 @@ pub struct RecorderPacingCounters {
     pub max_backlog: u64,
 }
 
-/// Waits while `backlog()` is above [`BACKLOG_FRAMES`] (see the module docs); returns how long.
-pub fn wait_for_recorder(
-    backlog: impl Fn() -> u64,
-    counters: &mut RecorderPacingCounters,
-) -> Duration {
-    let first = backlog();
-    counters.max_backlog = counters.max_backlog.max(first);
-    if first <= BACKLOG_FRAMES {
-        return Duration::ZERO;
-    }
-    let started = Instant::now();
-    while backlog() > BACKLOG_FRAMES / 2 {
-        if started.elapsed() >= PATIENCE {
-            counters.patience_ran_out += 1;
-            break;
+/// The plant's traffic of the last [`BEHIND_S`] and what waiting cost.
+#[derive(Debug)]
+pub struct RecorderPacer {
+    /// Frames sent by the end of each of the last steps (oldest first).
+    sent_by_step: VecDeque<u64>,
+    window_steps: usize,
+    pub counters: RecorderPacingCounters,
+}
+
+impl RecorderPacer {
+    /// A pacer for steps of `sample_period_s`.
+    pub fn new(sample_period_s: f64) -> Self {
+        let window_steps = (BEHIND_S / sample_period_s).ceil().max(1.0) as usize;
+        Self {
+            sent_by_step: VecDeque::with_capacity(window_steps + 1),
+            window_steps,
+            counters: RecorderPacingCounters::default(),
         }
-        thread::sleep(POLL);
     }
-    let waited = started.elapsed();
-    counters.waits += 1;
-    counters.waited_wall_s += waited.as_secs_f64();
-    waited
+
+    /// The plant has sent `sent` frames in all by the end of a step.
+    pub fn stepped(&mut self, sent: u64) {
+        self.sent_by_step.push_back(sent);
+        if self.sent_by_step.len() > self.window_steps + 1 {
+            self.sent_by_step.pop_front();
+        }
+    }
+
+    /// The backlog allowed now: the frames of the last [`BEHIND_S`].
+    pub fn allowed(&self) -> u64 {
+        let (first, last) = (self.sent_by_step.front(), self.sent_by_step.back());
+        let recent = match (first, last) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0,
+        };
+        recent.max(MIN_BACKLOG)
+    }
+
+    /// Waits while `backlog()` is above [`Self::allowed`] (see the module docs); returns how
+    /// long.
+    pub fn wait(&mut self, backlog: impl Fn() -> u64) -> Duration {
+        let allowed = self.allowed();
+        let first = backlog();
+        self.counters.max_backlog = self.counters.max_backlog.max(first);
+        if first <= allowed {
+            return Duration::ZERO;
+        }
+        let started = Instant::now();
+        while backlog() > allowed / 2 {
+            if started.elapsed() >= PATIENCE {
+                self.counters.patience_ran_out += 1;
+                break;
+            }
+            thread::sleep(POLL);
+        }
+        let waited = started.elapsed();
+        self.counters.waits += 1;
+        self.counters.waited_wall_s += waited.as_secs_f64();
+        waited
+    }
 }
 
 #[cfg(test)]
@@ -65,37 +108,45 @@ mod tests {
     use super::*;
     use std::cell::Cell;
 
+    /// A pacer that has seen 20 steps of 0.1 s with 30 frames each.
+    fn pacer() -> RecorderPacer {
+        let mut p = RecorderPacer::new(0.1);
+        for step in 1..=20 {
+            p.stepped(30 * step);
+        }
+        p
+    }
+
+    #[test]
+    fn the_allowed_backlog_is_the_last_second_of_traffic() {
+        assert_eq!(pacer().allowed(), 300);
+        let mut quiet = RecorderPacer::new(0.1);
+        quiet.stepped(0);
+        assert_eq!(quiet.allowed(), MIN_BACKLOG);
+    }
+
     #[test]
     fn waits_only_when_behind_and_until_half_way() {
-        let mut c = RecorderPacingCounters::default();
-        assert_eq!(wait_for_recorder(|| BACKLOG_FRAMES, &mut c), Duration::ZERO);
-        assert_eq!(c.waits, 0);
-        // A recorder taking 1,000 frames per look, from twice the bound.
-        let left = Cell::new(2 * BACKLOG_FRAMES);
-        let looks = Cell::new(0u64);
-        wait_for_recorder(
-            || {
-                looks.set(looks.get() + 1);
-                let now = left.get();
-                left.set(now.saturating_sub(1000));
-                now
-            },
-            &mut c,
-        );
-        assert!(left.get() <= BACKLOG_FRAMES / 2 + 1000, "{}", left.get());
-        assert!(
-            left.get() + 2000 > BACKLOG_FRAMES / 2,
-            "stopped waiting late"
-        );
-        assert_eq!((c.waits, c.patience_ran_out), (1, 0));
-        assert_eq!(c.max_backlog, 2 * BACKLOG_FRAMES);
+        let mut p = pacer();
+        assert_eq!(p.wait(|| 300), Duration::ZERO);
+        assert_eq!(p.counters.waits, 0);
+        // A recorder handling 20 frames per look, from twice the allowed backlog.
+        let left = Cell::new(600u64);
+        p.wait(|| {
+            let now = left.get();
+            left.set(now.saturating_sub(20));
+            now
+        });
+        assert!(left.get() <= 150 && left.get() + 40 > 150, "{}", left.get());
+        assert_eq!((p.counters.waits, p.counters.patience_ran_out), (1, 0));
+        assert_eq!(p.counters.max_backlog, 600);
     }
 
     #[test]
     fn a_recorder_that_stays_behind_costs_one_patience_per_step() {
-        let mut c = RecorderPacingCounters::default();
-        let waited = wait_for_recorder(|| 10 * BACKLOG_FRAMES, &mut c);
+        let mut p = pacer();
+        let waited = p.wait(|| 10_000);
         assert!(waited >= PATIENCE);
-        assert_eq!((c.waits, c.patience_ran_out), (1, 1));
+        assert_eq!((p.counters.waits, p.counters.patience_ran_out), (1, 1));
     }
 }

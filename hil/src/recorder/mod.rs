@@ -7,6 +7,7 @@
 
 mod dedup;
 mod links;
+mod reject_sampler;
 
 use std::collections::BTreeMap;
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
@@ -22,6 +23,7 @@ use crate::mcap_sink::McapSink;
 use crate::sink::{Recorded, Sink};
 use dedup::Seen;
 use links::Links;
+use reject_sampler::{RejectSampler, Surplus, Verdict};
 
 /// After the stop signal, the recorder waits for its links to end; it gives up when nothing
 /// came over them for this long…
@@ -100,6 +102,7 @@ pub fn run(args: RecordArgs) -> Result<()> {
         verifier: Verifier::new(key.clone(), Default::default()),
         key,
         seen: Seen::default(),
+        rejects: RejectSampler::default(),
         links: Links::default(),
         t_s: 0.0,
         received: 0,
@@ -148,6 +151,9 @@ pub fn run(args: RecordArgs) -> Result<()> {
     // recorder's stop, and `hil run` kills it after 60 s).
     let unprocessed = inbox.try_iter().count();
     let drain_s = drain.map_or(0.0, |(began, _)| began.elapsed().as_secs_f64());
+    decoder
+        .rejects
+        .finish(&mut |s| record_surplus(&mut sink, s));
     let counts: BTreeMap<String, u64> = sink.counts().clone();
     let errors = sink.errors();
     sink.finish().context("finishing the MCAP file")?;
@@ -175,6 +181,8 @@ struct Decoder {
     verifier: Verifier,
     key: Option<proto::Key>,
     seen: Seen,
+    /// Bounds what a flood of rejected datagrams costs the recording.
+    rejects: RejectSampler,
     links: Links,
     /// Verified datagrams not recorded because they already were (by any path).
     duplicates: u64,
@@ -188,7 +196,7 @@ impl Decoder {
     fn handle(&mut self, inbound: Inbound, sink: &mut dyn Sink) {
         match inbound {
             Inbound::Datagram(bytes, at_us) => self.record(&bytes, at_us, None, sink),
-            Inbound::Link(net::LinkEvent::Data { conn, bytes }) => {
+            Inbound::Link(net::LinkEvent::Data { conn, bytes, .. }) => {
                 self.record(&bytes, net::wall_us(), Some(conn), sink)
             }
             Inbound::Link(net::LinkEvent::Opened { conn, peer }) => {
@@ -243,15 +251,18 @@ impl Decoder {
                 if proto::decode(bytes).is_err() {
                     self.undecodable += 1;
                 }
-                let t = self.t_s;
-                sink.record(
-                    t,
-                    Recorded::Rejected {
-                        receiver: None,
-                        reason: reject.to_string(),
+                let (t, reason) = (self.t_s, reject.to_string());
+                let mut flush = |s: Surplus| record_surplus(sink, s);
+                if self.rejects.note(t, &reason, bytes, &mut flush) == Verdict::Record {
+                    let (receiver, count) = (None, 1);
+                    let item = Recorded::Rejected {
+                        receiver,
+                        reason,
                         bytes,
-                    },
-                );
+                        count,
+                    };
+                    sink.record(t, item);
+                }
                 return;
             }
         };
@@ -293,4 +304,15 @@ impl Decoder {
             Message::BridgeHello(_) => {}
         }
     }
+}
+
+/// One `/net/rejected` record for a second's surplus of one reason.
+fn record_surplus(sink: &mut dyn Sink, s: Surplus) {
+    let item = Recorded::Rejected {
+        receiver: None,
+        reason: s.reason,
+        bytes: &s.bytes,
+        count: s.count,
+    };
+    sink.record(s.t_s, item);
 }

@@ -114,6 +114,7 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                                 receiver: None,
                                 reason: reject.to_string(),
                                 bytes: &bytes,
+                                count: 1,
                             },
                         );
                     }

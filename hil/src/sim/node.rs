@@ -80,6 +80,7 @@ impl Node {
                         receiver: Some(self.payload.id()),
                         reason: reject.to_string(),
                         bytes,
+                        count: 1,
                     },
                 );
             }

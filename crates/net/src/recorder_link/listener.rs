@@ -7,7 +7,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc::SyncSender;
 
-use super::acks::{ACK_EVERY, AckWriter};
+use super::acks::{AckWriter, Taken};
 use super::{Frame, FrameError, read_frame};
 
 /// Connections read at once; more are closed at once (each costs a thread).
@@ -51,6 +51,9 @@ pub enum LinkEvent {
         conn: u64,
         /// The datagram's exact bytes.
         bytes: Vec<u8>,
+        /// Dropped when the caller is done with the event: only then does the sender hear
+        /// that the frame was taken (its backlog is what the caller has not handled yet).
+        taken: Taken,
     },
     /// The connection ended (after its end frame, a close, or an error).
     Closed {
@@ -131,17 +134,20 @@ fn read_connection<T>(
         match read_frame(&mut reader) {
             Ok(Some(Frame::Data(bytes))) => {
                 report.frames += 1;
-                if tx.send(wrap(LinkEvent::Data { conn, bytes })).is_err() {
+                let taken = acks.taken();
+                if tx
+                    .send(wrap(LinkEvent::Data { conn, bytes, taken }))
+                    .is_err()
+                {
                     return report;
                 }
-                // Taken: at the end of what has arrived, and now and then within a long burst.
-                if reader.buffer().is_empty() || report.frames.is_multiple_of(ACK_EVERY) {
-                    acks.ack(report.frames);
-                }
+                // What the caller has handled by now (one frame behind at worst while the
+                // sender is idle: the next frame brings it).
+                acks.ack_handled();
             }
             Ok(Some(Frame::End(claims))) => {
                 report.end = Some(claims);
-                acks.ack(report.frames);
+                acks.ack_all(report.frames);
                 return report;
             }
             Ok(None) => return report,

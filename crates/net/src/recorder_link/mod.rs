@@ -16,6 +16,7 @@ mod tests;
 
 use std::io::{self, Read, Write};
 
+pub use acks::Taken;
 pub use client::{CLOSE_WITHIN, LinkCounters, QUEUE_FRAMES, RecorderLink};
 pub use listener::{ConnReport, EndClaims, LinkEvent, MAX_CONNECTIONS, spawn_link_listener};
 

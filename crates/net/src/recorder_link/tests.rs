@@ -121,9 +121,12 @@ fn a_full_queue_drops_and_counts_and_the_end_frame_says_so() {
     let l = TcpListener::bind(addr).unwrap();
     let (tx, rx) = sync_channel(crate::RECEIVE_QUEUE);
     spawn_link_listener(l, tx, |e| e).unwrap();
+    // Read while the link closes: the close waits for the recorder to handle its frames.
+    let reader = std::thread::spawn(move || until_closed(&rx));
     let c = link.close(Duration::from_secs(5));
     assert_eq!((c.written, c.end_sent, c.unsent_at_close), (4, true, 0));
-    let (data, report) = until_closed(&rx);
+    assert_eq!(c.acknowledged, 4);
+    let (data, report) = reader.join().unwrap();
     assert_eq!(data, (0..4).map(datagram).collect::<Vec<_>>());
     let claims = EndClaims {
         given: 11,
@@ -145,12 +148,13 @@ fn connects_when_the_listener_comes_up_later() {
     std::thread::sleep(Duration::from_millis(400));
     let (tx, rx) = sync_channel(crate::RECEIVE_QUEUE);
     spawn_link_listener(TcpListener::bind(addr).unwrap(), tx, |e| e).unwrap();
+    let reader = std::thread::spawn(move || until_closed(&rx));
     for i in 100..200 {
         link.send(&datagram(i));
     }
     let c = link.close(Duration::from_secs(5));
     assert_eq!((c.written, c.dropped_queue_full, c.reconnects), (200, 0, 0));
-    let (data, report) = until_closed(&rx);
+    let (data, report) = reader.join().unwrap();
     assert_eq!(data, (0..200).map(datagram).collect::<Vec<_>>());
     assert!(report.end.is_some());
 }
@@ -198,16 +202,19 @@ fn hostile_peers_end_only_their_own_connection() {
     idle.write_all(&[1, 0]).unwrap();
     let mut link = RecorderLink::connect(addr).unwrap();
     link.send(b"still heard");
-    link.close(Duration::from_secs(5));
-    let mut got = Vec::new();
-    while let Ok(e) = rx.recv_timeout(Duration::from_secs(5)) {
-        match e {
-            LinkEvent::Data { bytes, .. } => got.push(bytes),
-            LinkEvent::Closed { report, .. } if report.end.is_some() => break,
-            _ => {}
+    let reader = std::thread::spawn(move || {
+        let mut got = Vec::new();
+        while let Ok(e) = rx.recv_timeout(Duration::from_secs(5)) {
+            match e {
+                LinkEvent::Data { bytes, .. } => got.push(bytes),
+                LinkEvent::Closed { report, .. } if report.end.is_some() => break,
+                _ => {}
+            }
         }
-    }
-    assert_eq!(got, [b"still heard".to_vec()]);
+        got
+    });
+    link.close(Duration::from_secs(5));
+    assert_eq!(reader.join().unwrap(), [b"still heard".to_vec()]);
 }
 
 #[test]
