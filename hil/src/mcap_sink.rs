@@ -32,6 +32,15 @@ struct RejectedRecord<'a> {
     count: u64,
 }
 
+/// A decision as recorded on `/uav/<id>/decision`: the fields of `avoid::DecisionRecord`.
+#[derive(Serialize)]
+struct DecisionOut<'a> {
+    #[serde(flatten)]
+    decision: &'a avoid::Decision,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    inputs: Option<&'a avoid::DecisionInputs>,
+}
+
 /// The run's scenario, as TOML, at log time 0.
 #[derive(Serialize, serde::Deserialize)]
 pub struct ScenarioRecord<'a> {
@@ -240,12 +249,16 @@ impl<W: Write + Seek> Sink for McapSink<W> {
                 t_ns,
                 report,
             ),
-            Recorded::Decision { id, decision } => self.json(
+            Recorded::Decision {
+                id,
+                decision,
+                inputs,
+            } => self.json(
                 &topics::uav_decision(id),
                 schemas::DECISION.0,
                 &schemas::DECISION.1,
                 t_ns,
-                decision,
+                &DecisionOut { decision, inputs },
             ),
             Recorded::Rejected {
                 receiver,

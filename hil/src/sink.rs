@@ -68,6 +68,8 @@ pub enum Recorded<'a> {
         id: u32,
         /// The trace.
         decision: &'a avoid::Decision,
+        /// What it was made from (`None`: not known, e.g. a board without inputs).
+        inputs: Option<&'a avoid::DecisionInputs>,
     },
     /// A datagram a receiver rejected (forged, replayed, malformed...).
     Rejected {

@@ -257,3 +257,40 @@ fn unreadable_files_exit_two_with_a_message() {
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }
+
+#[test]
+fn verify_makes_every_recorded_decision_again_bit_for_bit() {
+    let dir = fresh_dir("verify");
+    simulate("paper-case4", &dir);
+    let (code, d) = replay_json(&dir.join("run.mcap"), &["--verify"]);
+    assert_eq!(code, Some(0), "{:#}", d["verify"]);
+    let v = &d["verify"];
+    let decisions = v["decisions"].as_u64().unwrap();
+    assert!(decisions > 1000, "{v:#}");
+    assert_eq!(v["identical"].as_u64(), Some(decisions), "{v:#}");
+    assert_eq!(
+        (v["differ"].as_u64(), v["uavs"].as_u64()),
+        (Some(0), Some(7))
+    );
+
+    // One decision altered in the recording (its chosen velocity): found, and named.
+    let mut messages = record::read_file(&dir.join("run.mcap")).unwrap().messages;
+    let target = messages
+        .iter_mut()
+        .filter(|m| m.topic == "/uav/3/decision")
+        .nth(200)
+        .expect("a decision of UAV 3");
+    let mut json: Value = serde_json::from_slice(&target.data).unwrap();
+    json["chosen"][0] = Value::from(json["chosen"][0].as_f64().unwrap() + 1e-9);
+    target.data = serde_json::to_vec(&json).unwrap();
+    let t = target.log_time_ns as f64 * 1e-9;
+    let report = hil::replay::verify::verify(&messages);
+    assert_eq!(report.differ, 1, "{}", report.render());
+    assert!(!report.reproduced());
+    let first = &report.first_differences[0];
+    assert_eq!(
+        (first.uav, first.fields.clone()),
+        (3, vec!["chosen".to_string()])
+    );
+    assert!((first.t_s - t).abs() < 1e-9);
+}

@@ -25,7 +25,7 @@ fn case4() -> scenario::Scenario {
 
 /// The judge of `hil replay` on the recording says what the judge of `hil sim` said.
 fn replayed(dir: &std::path::Path) -> judge::Judgement {
-    let (d, _) = hil::replay::diagnose_file(&dir.join("run.mcap"), &Default::default())
+    let (d, _, _) = hil::replay::diagnose_file(&dir.join("run.mcap"), &Default::default(), false)
         .expect("the recording reads");
     d.judgement
 }

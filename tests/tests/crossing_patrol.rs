@@ -214,6 +214,20 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
             "JSON messages Python could not parse"
         );
     }
+    // Every decision the payload processes made comes out the same when made again from the
+    // inputs they recorded (through the wire, the recorder and the MCAP file).
+    let replay = std::process::Command::new(&common::bins().hil)
+        .args(["replay", "--verify", "--json"])
+        .arg(out.join("run.mcap"))
+        .output()
+        .expect("hil replay --verify");
+    let d: serde_json::Value = serde_json::from_slice(&replay.stdout).expect("replay JSON");
+    let v = &d["verify"];
+    assert_eq!(replay.status.code(), Some(0), "{v:#}");
+    let decisions = v["decisions"].as_u64().unwrap_or(0);
+    assert!(decisions > 1000, "{v:#}");
+    assert_eq!(v["identical"].as_u64(), Some(decisions), "{v:#}");
+
     // The same scenario in `hil sim`: one plant step and one judge, so the run is one more
     // draw of the sims' spread.
     let sim_out = common::out_dir("crossing-sim");

@@ -22,16 +22,15 @@ pub fn unicast(addr: SocketAddr) -> io::Result<UdpSocket> {
 /// A socket that receives the multicast `group` on the interface with address `interface`.
 ///
 /// Several processes on one host join the same group (SO_REUSEADDR + SO_REUSEPORT), which is how
-/// eight payloads on a bench PC all hear the GCS.
+/// eight payloads on a bench PC all hear the GCS. The socket is bound to the group's address, not
+/// to 0.0.0.0: it takes only what is sent to the group, never unicast to its port from any
+/// interface.
 pub fn multicast_receiver(group: SocketAddrV4, interface: Ipv4Addr) -> io::Result<UdpSocket> {
     let socket = Socket::new(Domain::IPV4, Type::DGRAM, Some(Protocol::UDP))?;
     socket.set_reuse_address(true)?;
     socket.set_reuse_port(true)?;
     socket.set_recv_buffer_size(RECV_BUFFER)?;
-    socket.bind(&SockAddr::from(SocketAddrV4::new(
-        Ipv4Addr::UNSPECIFIED,
-        group.port(),
-    )))?;
+    socket.bind(&SockAddr::from(group))?;
     socket.join_multicast_v4(group.ip(), &interface)?;
     Ok(socket.into())
 }
@@ -111,6 +110,21 @@ mod tests {
         }
         let kept: Vec<Vec<u8>> = inbox.try_iter().collect();
         assert_eq!(kept, vec![vec![0], vec![1], vec![2], vec![3]]);
+    }
+
+    #[test]
+    fn a_group_socket_takes_no_unicast_to_its_port() {
+        let port = 40_000 + (std::process::id() % 20_000) as u16 + 1;
+        let group = SocketAddrV4::new(Ipv4Addr::new(239, 255, 71, 10), port);
+        let rx = multicast_receiver(group, Ipv4Addr::LOCALHOST).unwrap();
+        rx.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+        let tx = multicast_sender(Ipv4Addr::LOCALHOST).unwrap();
+        tx.send_to(b"unicast", (Ipv4Addr::LOCALHOST, port)).unwrap();
+        tx.send_to(b"group", group).unwrap();
+        // The group's datagram was sent second: had the unicast one been taken, it came first.
+        let mut buf = [0u8; 16];
+        let (n, _) = rx.recv_from(&mut buf).unwrap();
+        assert_eq!(&buf[..n], b"group");
     }
 
     #[test]

@@ -636,16 +636,26 @@ impl Payload {
                 radius_m,
             })
             .collect();
-        let obstacles = self
+        let (obstacles, shapes) = self
             .mission
             .as_ref()
-            .map_or(&self.no_obstacles, |m| &m.obstacles);
+            .map_or((&self.no_obstacles, &[][..]), |m| {
+                (&m.obstacles, &m.shapes[..])
+            });
         let decision = avoid::decide(self.avoid_params(), &own, desired, &neighbours, obstacles);
         let chosen = decision.chosen;
         self.last_decision_mode = Some(decision.mode);
+        let inputs = avoid::DecisionInputs {
+            params: self.avoid_params().clone(),
+            own,
+            desired,
+            neighbours,
+            obstacles: shapes.to_vec(),
+        };
         self.events.push_back(Event::Decision {
             t_s: now_s,
             decision: Box::new(decision),
+            inputs: Box::new(inputs),
             route: self.steer,
         });
         Wanted::Ground(chosen)

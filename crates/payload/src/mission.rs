@@ -37,6 +37,8 @@ pub struct Mission {
     pub params: MissionParams,
     /// Checked avoidance parameters.
     pub avoid: avoid::Params,
+    /// The obstacles as given, for the record of each decision's inputs.
+    pub shapes: Vec<avoid::ObstacleShape>,
     /// Preprocessed obstacles (expanded, decomposed into convex pieces).
     pub obstacles: avoid::Obstacles,
     /// The obstacles as the route layer plans around them.
@@ -98,6 +100,7 @@ impl Mission {
         Ok(Self {
             params,
             avoid,
+            shapes,
             obstacles,
             roadmap,
             route,

@@ -25,6 +25,8 @@ pub enum Event {
         t_s: f64,
         /// The trace of the decision.
         decision: Box<avoid::Decision>,
+        /// What it was made from (replay makes it again from these).
+        inputs: Box<avoid::DecisionInputs>,
         /// The route layer's waypoint and progress behind the desired velocity (in Mission
         /// and Recover; `None` in the other modes).
         route: Option<Steer>,

@@ -15,8 +15,9 @@ use std::collections::VecDeque;
 use std::thread;
 use std::time::{Duration, Instant};
 
-/// How far (sim seconds of the plant's own traffic) the recorder may be behind.
-pub const BEHIND_S: f64 = 1.0;
+/// How far (sim seconds of the plant's own traffic) the recorder may be behind: well below the
+/// judge's 5 s of silence that makes a UAV "gone silent", above a moment's starvation.
+pub const BEHIND_S: f64 = 2.0;
 
 /// The smallest backlog ever waited for, frames (a step's worth for a few UAVs).
 const MIN_BACKLOG: u64 = 64;
@@ -108,18 +109,18 @@ mod tests {
     use super::*;
     use std::cell::Cell;
 
-    /// A pacer that has seen 20 steps of 0.1 s with 30 frames each.
+    /// A pacer that has seen 40 steps of 0.1 s with 30 frames each.
     fn pacer() -> RecorderPacer {
         let mut p = RecorderPacer::new(0.1);
-        for step in 1..=20 {
+        for step in 1..=40 {
             p.stepped(30 * step);
         }
         p
     }
 
     #[test]
-    fn the_allowed_backlog_is_the_last_second_of_traffic() {
-        assert_eq!(pacer().allowed(), 300);
+    fn the_allowed_backlog_is_the_traffic_of_the_last_two_seconds() {
+        assert_eq!(pacer().allowed(), 600);
         let mut quiet = RecorderPacer::new(0.1);
         quiet.stepped(0);
         assert_eq!(quiet.allowed(), MIN_BACKLOG);
@@ -128,18 +129,18 @@ mod tests {
     #[test]
     fn waits_only_when_behind_and_until_half_way() {
         let mut p = pacer();
-        assert_eq!(p.wait(|| 300), Duration::ZERO);
+        assert_eq!(p.wait(|| 600), Duration::ZERO);
         assert_eq!(p.counters.waits, 0);
         // A recorder handling 20 frames per look, from twice the allowed backlog.
-        let left = Cell::new(600u64);
+        let left = Cell::new(1200u64);
         p.wait(|| {
             let now = left.get();
             left.set(now.saturating_sub(20));
             now
         });
-        assert!(left.get() <= 150 && left.get() + 40 > 150, "{}", left.get());
+        assert!(left.get() <= 300 && left.get() + 40 > 300, "{}", left.get());
         assert_eq!((p.counters.waits, p.counters.patience_ran_out), (1, 0));
-        assert_eq!(p.counters.max_backlog, 600);
+        assert_eq!(p.counters.max_backlog, 1200);
     }
 
     #[test]

@@ -290,12 +290,13 @@ impl Decoder {
             Message::Gcs(command) => sink.record(t, Recorded::Gcs { command, bytes }),
             Message::Air(report) => sink.record(t, Recorded::Air(report)),
             Message::Decision(trace) => {
-                match serde_json::from_str::<avoid::Decision>(&trace.json) {
-                    Ok(decision) => sink.record(
+                match serde_json::from_str::<avoid::DecisionRecord>(&trace.json) {
+                    Ok(r) => sink.record(
                         trace.t_s,
                         Recorded::Decision {
                             id,
-                            decision: &decision,
+                            decision: &r.decision,
+                            inputs: r.inputs.as_ref(),
                         },
                     ),
                     Err(e) => tracing::warn!(id, error = %e, "decision trace does not parse"),

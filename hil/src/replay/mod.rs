@@ -16,12 +16,17 @@
 //! The causes are looked up in the recording alone: [`timeline`] indexes it, [`evidence`] holds
 //! one check per cause, [`diagnose`] runs them for each encounter, [`print`] writes the text.
 //!
-//! Exit status: 0 no violation, 1 violations, 2 the recording could not be read.
+//! With `--verify`, every recorded decision is also made again from its recorded inputs and
+//! compared ([`verify`]).
+//!
+//! Exit status: 0 no violation, 1 violations, 2 the recording could not be read, 3 (with
+//! `--verify`) recorded decisions did not come out the same.
 
 pub mod diagnose;
 pub mod evidence;
 pub mod print;
 pub mod timeline;
+pub mod verify;
 
 #[cfg(test)]
 mod tests;
@@ -52,6 +57,10 @@ pub struct ReplayArgs {
     /// How far back before a violation dropped heartbeats and decisions are looked at (s).
     #[arg(long, default_value_t = 10.0)]
     pub window_s: f64,
+    /// Also make every recorded decision again from its recorded inputs with this build's
+    /// avoidance and compare them bit for bit (exit 3 when any differs).
+    #[arg(long)]
+    pub verify: bool,
 }
 
 /// `A-B` as an ordered pair (smaller id first).
@@ -71,10 +80,12 @@ fn parse_pair(s: &str) -> Result<(u32, u32), String> {
     Ok((a.min(b), a.max(b)))
 }
 
-/// Runs `hil replay`: 0 no violation, 1 violations, 2 error (reported on stderr).
+/// Runs `hil replay`: 0 no violation, 1 violations, 2 error (reported on stderr), 3 decisions
+/// not reproduced (`--verify`).
 pub fn run(args: ReplayArgs) -> ExitCode {
     match try_run(&args) {
-        Ok(d) if d.violations == 0 => ExitCode::SUCCESS,
+        Ok((_, Some(v))) if !v.reproduced() => ExitCode::from(3),
+        Ok((d, _)) if d.violations == 0 => ExitCode::SUCCESS,
         Ok(_) => ExitCode::from(1),
         Err(e) => {
             eprintln!("hil replay: error: {e:#}");
@@ -83,20 +94,21 @@ pub fn run(args: ReplayArgs) -> ExitCode {
     }
 }
 
-fn try_run(args: &ReplayArgs) -> Result<Diagnosis> {
+fn try_run(args: &ReplayArgs) -> Result<(Diagnosis, Option<verify::VerifyReport>)> {
     if !(args.window_s.is_finite() && args.window_s > 0.0) {
         bail!(
             "--window-s must be a positive number of seconds, not {}",
             args.window_s
         );
     }
-    let (diagnosis, scenario) = diagnose_file(
+    let (diagnosis, scenario, verified) = diagnose_file(
         &args.recording,
         &Options {
             pair: args.pair,
             window_s: args.window_s,
             ..Options::default()
         },
+        args.verify,
     )?;
     if let Some(out) = &args.out {
         std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
@@ -107,21 +119,30 @@ fn try_run(args: &ReplayArgs) -> Result<Diagnosis> {
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&diagnosis).context("encoding the diagnosis")?
-        );
+        let mut doc = serde_json::to_value(&diagnosis).context("encoding the diagnosis")?;
+        if let Some(v) = &verified {
+            doc["verify"] = serde_json::to_value(v).context("encoding the verification")?;
+        }
+        println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
         print!("{}", print::render(&diagnosis));
+        if let Some(v) = &verified {
+            print!("\n{}", v.render());
+        }
         if let Some(out) = &args.out {
             println!("\nwrote {}", out.display());
         }
     }
-    Ok(diagnosis)
+    Ok((diagnosis, verified))
 }
 
-/// Reads the recording at `path` and diagnoses it; also returns the scenario it carries.
-pub fn diagnose_file(path: &Path, options: &Options) -> Result<(Diagnosis, scenario::Scenario)> {
+/// Reads the recording at `path` and diagnoses it; also returns the scenario it carries, and,
+/// with `verify`, what making its decisions again found.
+pub fn diagnose_file(
+    path: &Path,
+    options: &Options,
+    verify: bool,
+) -> Result<(Diagnosis, scenario::Scenario, Option<verify::VerifyReport>)> {
     let read = record::read_file(path)
         .map_err(|e| anyhow!("{}: not a readable recording: {e}", path.display()))?;
     let scenario = scenario_of(&read.messages)
@@ -132,9 +153,11 @@ pub fn diagnose_file(path: &Path, options: &Options) -> Result<(Diagnosis, scena
     let truncation = read
         .truncated
         .then(|| read.stop_reason.unwrap_or_else(|| "cut short".into()));
+    let verified = verify.then(|| verify::verify(&messages));
     Ok((
         diagnose(&messages, &scenario, truncation, options),
         scenario,
+        verified,
     ))
 }
 

@@ -155,12 +155,15 @@ impl Node {
         }
         while let Some(event) = self.payload.poll_event() {
             match event {
-                Event::Decision { decision, .. } => {
+                Event::Decision {
+                    decision, inputs, ..
+                } => {
                     sink.record(
                         t,
                         Recorded::Decision {
                             id,
                             decision: &decision,
+                            inputs: Some(&inputs),
                         },
                     );
                     counts.entry("decision".into()).or_default().sent += 1;

@@ -8,9 +8,9 @@
 
 use std::io::{Read, Write};
 use std::net::TcpStream;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, channel};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 /// A peer that does not read its acknowledgements for this long gets no more of them (its
@@ -29,24 +29,38 @@ impl Drop for Taken {
     }
 }
 
-/// The recorder's side: hands out [`Taken`] tokens and writes the handled count, when it
-/// changed.
+/// The recorder's side: hands out [`Taken`] tokens, and a thread of its own writes the
+/// handled count whenever it changed (every [`ACK_POLL`]), so acknowledgements flow while the
+/// sender is idle (a plant waiting for the recorder sends nothing until they do).
 pub(crate) struct AckWriter {
-    stream: Option<TcpStream>,
     handled: Arc<AtomicU64>,
-    last: u64,
+    /// Set when the connection ends: the frame count the last acknowledgement must reach.
+    end: Arc<(Mutex<Option<u64>>, Condvar)>,
+    thread: Option<std::thread::JoinHandle<()>>,
 }
+
+/// How often the acknowledging thread looks at the handled count.
+const ACK_POLL: Duration = Duration::from_millis(2);
 
 impl AckWriter {
     pub(crate) fn new(stream: &TcpStream) -> Self {
+        let handled: Arc<AtomicU64> = Arc::default();
+        let end: Arc<(Mutex<Option<u64>>, Condvar)> = Arc::default();
         let stream = stream
             .try_clone()
             .ok()
             .filter(|s| s.set_write_timeout(Some(ACK_WRITE_TIMEOUT)).is_ok());
+        let thread = stream.and_then(|stream| {
+            let (h, e) = (Arc::clone(&handled), Arc::clone(&end));
+            std::thread::Builder::new()
+                .name("link-acks".into())
+                .spawn(move || acknowledge(stream, &h, &e))
+                .ok()
+        });
         Self {
-            stream,
-            handled: Arc::default(),
-            last: 0,
+            handled,
+            end,
+            thread,
         }
     }
 
@@ -55,27 +69,55 @@ impl AckWriter {
         Taken(Arc::clone(&self.handled))
     }
 
-    /// Acknowledges what has been handled so far.
-    pub(crate) fn ack_handled(&mut self) {
-        let handled = self.handled.load(Ordering::Acquire);
-        if handled == self.last {
-            return;
-        }
-        self.last = handled;
-        if let Some(s) = &mut self.stream
-            && s.write_all(&handled.to_le_bytes()).is_err()
+    /// The connection ended after `frames` frames: the last acknowledgement waits (bounded)
+    /// until all of them are handled; with `wait`, so does this call (an end frame: the
+    /// sender waits for that acknowledgement before it closes).
+    pub(crate) fn finish(&mut self, frames: u64, wait: bool) {
+        let (lock, wake) = &*self.end;
+        *lock.lock().unwrap_or_else(|p| p.into_inner()) = Some(frames);
+        wake.notify_one();
+        if let Some(t) = self.thread.take()
+            && wait
         {
-            self.stream = None;
+            let _ = t.join();
         }
     }
+}
 
-    /// At the end frame: waits (bounded) until all `frames` are handled, then acknowledges.
-    pub(crate) fn ack_all(&mut self, frames: u64) {
-        let deadline = Instant::now() + HANDLED_WITHIN;
-        while self.handled.load(Ordering::Acquire) < frames && Instant::now() < deadline {
-            std::thread::sleep(Duration::from_millis(1));
+impl Drop for AckWriter {
+    fn drop(&mut self) {
+        let frames = self.handled.load(Ordering::Acquire);
+        self.finish(frames, false);
+    }
+}
+
+/// The acknowledging thread: writes the handled count when it changed; after the end, once it
+/// reached the end's frame count (or [`HANDLED_WITHIN`] passed), writes it a last time.
+fn acknowledge(mut stream: TcpStream, handled: &AtomicU64, end: &(Mutex<Option<u64>>, Condvar)) {
+    let mut last = 0u64;
+    let mut deadline: Option<Instant> = None;
+    loop {
+        let ended = {
+            let (lock, wake) = end;
+            let guard = lock.lock().unwrap_or_else(|p| p.into_inner());
+            let (guard, _) = wake
+                .wait_timeout(guard, ACK_POLL)
+                .unwrap_or_else(|p| p.into_inner());
+            *guard
+        };
+        let now = handled.load(Ordering::Acquire);
+        if now != last {
+            last = now;
+            if stream.write_all(&now.to_le_bytes()).is_err() {
+                return;
+            }
         }
-        self.ack_handled();
+        if let Some(frames) = ended {
+            let d = *deadline.get_or_insert_with(|| Instant::now() + HANDLED_WITHIN);
+            if now >= frames || Instant::now() >= d {
+                return;
+            }
+        }
     }
 }
 

@@ -141,13 +141,10 @@ fn read_connection<T>(
                 {
                     return report;
                 }
-                // What the caller has handled by now (one frame behind at worst while the
-                // sender is idle: the next frame brings it).
-                acks.ack_handled();
             }
             Ok(Some(Frame::End(claims))) => {
                 report.end = Some(claims);
-                acks.ack_all(report.frames);
+                acks.finish(report.frames, true);
                 return report;
             }
             Ok(None) => return report,

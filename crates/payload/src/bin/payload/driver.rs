@@ -215,10 +215,19 @@ impl Driver {
         }
         while let Some(event) = self.core.poll_event() {
             match event {
-                Event::Decision { t_s, decision, .. } => {
+                Event::Decision {
+                    t_s,
+                    decision,
+                    inputs,
+                    ..
+                } => {
+                    let record = avoid::DecisionRecord {
+                        decision: *decision,
+                        inputs: Some(*inputs),
+                    };
                     let trace = proto::uav_to_recorder::DecisionTrace {
                         t_s,
-                        json: serde_json::to_string(&decision)?,
+                        json: serde_json::to_string(&record)?,
                     };
                     let bytes = self.signer.seal(now_us, &Message::Decision(trace))?;
                     self.radio.send_decision(&bytes);
