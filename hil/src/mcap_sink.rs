@@ -82,6 +82,14 @@ impl<W: Write + Seek> McapSink<W> {
             last_scene_ns: None,
             errors: 0,
         };
+        // Which build made it: decisions made again by another build may differ.
+        if sink
+            .recorder
+            .write_metadata(crate::BUILD_METADATA, crate::build_metadata())
+            .is_err()
+        {
+            sink.errors += 1;
+        }
         // The scenario goes into the recording, so `hil replay` needs nothing but the file.
         let meta = ScenarioRecord {
             name: &scenario.name,

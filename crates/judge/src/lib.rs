@@ -116,6 +116,10 @@ pub struct Judge {
     instant: Option<(f64, Positions)>,
     /// The last instant of ground truth: the plant's last step.
     last_truth_s: Option<f64>,
+    /// Each UAV's latest reported mode.
+    modes: BTreeMap<u32, proto::uav_to_uav::UavMode>,
+    /// Since when every UAV has reported Landed (`None` while one has not, or took off again).
+    all_landed_s: Option<f64>,
 }
 
 impl Judge {
@@ -142,6 +146,8 @@ impl Judge {
             judged_on: "ground truth".into(),
             instant: None,
             last_truth_s: None,
+            modes: BTreeMap::new(),
+            all_landed_s: None,
             config,
         }
     }
@@ -187,6 +193,13 @@ impl Judge {
     /// A status report of UAV `id` (as its payload sent it).
     pub fn status(&mut self, t_s: f64, id: u32, s: &UavStatus) {
         self.events.status(t_s, id, s);
+        self.modes.insert(id, s.mode);
+        let landed = |id: &u32| self.modes.get(id) == Some(&proto::uav_to_uav::UavMode::Landed);
+        if !self.uavs.is_empty() && self.uavs.keys().all(landed) {
+            self.all_landed_s.get_or_insert(t_s);
+        } else {
+            self.all_landed_s = None;
+        }
         if let Some(u) = self.uavs.get_mut(&id) {
             u.status(t_s, s, &self.config);
         }
@@ -218,10 +231,13 @@ impl Judge {
         self.end_instant();
         let config = self.config;
         // Once the plant has made its last step the run is being stopped: what the payloads
-        // report then (failsafe, a silent GCS) is the stop, not the flight.
+        // report then (failsafe, a silent GCS) is the stop, not the flight. So is what they
+        // report once everyone has landed: the GCS ends when its mission is done, and a
+        // supervisor stops the rest a moment later (seconds of sim time on a loaded machine).
         let shutdown_s = self
             .last_truth_s
-            .map_or(f64::INFINITY, |t| t - SHUTDOWN_GUARD_S);
+            .map_or(f64::INFINITY, |t| t - SHUTDOWN_GUARD_S)
+            .min(self.all_landed_s.unwrap_or(f64::INFINITY));
         let events = self.events.finish(end_s, shutdown_s, &config);
         let silent_for_good = |id: u32| {
             events
@@ -294,5 +310,89 @@ impl Judge {
             obstacle_violations,
             events,
         }
+    }
+}
+
+#[cfg(test)]
+mod stop_tests {
+    use super::*;
+    use proto::uav_to_uav::{Entry, UavMode, status};
+
+    fn heartbeat(id: u32, bits: u32) -> Heartbeat {
+        let e = Entry {
+            id,
+            valency: 1,
+            total_known: 2,
+            position: [0.0; 3],
+            velocity: [0.0; 3],
+            gps_time_s: 0.0,
+            mode: UavMode::Landed,
+            replacement_id: 0,
+            target_id: 0,
+            want_target_id: 0,
+            cost: 0.0,
+            status: bits,
+            priority: 1,
+        };
+        Heartbeat { entries: vec![e] }
+    }
+
+    fn landed() -> UavStatus {
+        UavStatus {
+            mode: UavMode::Landed,
+            mission_id: 1,
+            last_command_seq: 0,
+            patrol_cycles_done: 1,
+            at_altitude: false,
+            counters: Default::default(),
+        }
+    }
+
+    /// Two UAVs; a silent GCS reported from `silent_from_s` to the end at 100 s; UAV 2 lands at
+    /// `second_lands_s`.
+    fn judge_with(silent_from_s: f64, second_lands_s: f64) -> Judgement {
+        let mut config = JudgeConfig::new(15.0, 10.0, 0.2);
+        config.uavs = (1..=2)
+            .map(|id| config::UavPlan {
+                id,
+                launch: [0.0, 40.0 * id as f64],
+                reach_m: 100.0,
+            })
+            .collect();
+        let mut j = Judge::new(config);
+        let mut t = 0.0;
+        while t <= 100.0 {
+            for id in 1..=2u32 {
+                j.truth_sample(t, id, [0.0, 40.0 * id as f64, 0.0]);
+                let bits = if t >= silent_from_s {
+                    status::GCS_SILENT
+                } else {
+                    0
+                };
+                j.heartbeat(t, id, &heartbeat(id, bits));
+                if id == 1 || t >= second_lands_s {
+                    j.status(t, id, &landed());
+                }
+            }
+            t += 0.5;
+        }
+        j.finish(100.0)
+    }
+
+    #[test]
+    fn a_silent_gcs_after_everyone_landed_is_the_end_of_the_run() {
+        let after = judge_with(80.0, 70.0);
+        assert!(
+            !after.events.iter().any(|e| e.kind == EventKind::GcsSilent),
+            "{:?}",
+            after.events
+        );
+        // While a UAV is still out, the same silence is an event.
+        let before = judge_with(60.0, 70.0);
+        assert!(
+            before.events.iter().any(|e| e.kind == EventKind::GcsSilent),
+            "{:?}",
+            before.events
+        );
     }
 }

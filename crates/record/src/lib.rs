@@ -39,8 +39,8 @@ mod writer;
 pub use error::{ReadError, RecordError};
 pub use mcap::write::NoSeek;
 pub use reader::{
-    MAX_RECORD_BYTES, ReadOutcome, RecordedMessage, read_all, read_file, summary_counts,
-    topic_counts,
+    MAX_RECORD_BYTES, ReadOutcome, RecordedMessage, read_all, read_file, read_metadata,
+    summary_counts, topic_counts,
 };
 pub use schema::{JsonSchema, schema_for};
 pub use schemars;

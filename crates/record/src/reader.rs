@@ -153,3 +153,21 @@ pub fn summary_counts(bytes: &[u8]) -> Result<Option<BTreeMap<String, u64>>, Rea
     }
     Ok(Some(counts))
 }
+
+/// The metadata records of a recording (name, entries), in file order; a recording cut short
+/// gives those before the cut.
+pub fn read_metadata(bytes: &[u8]) -> Vec<(String, BTreeMap<String, String>)> {
+    let Ok(reader) = mcap::read::LinearReader::new_with_options(
+        bytes,
+        mcap::read::Options::IgnoreEndMagic.into(),
+    ) else {
+        return Vec::new();
+    };
+    reader
+        .map_while(Result::ok)
+        .filter_map(|r| match r {
+            mcap::records::Record::Metadata(m) => Some((m.name, m.metadata)),
+            _ => None,
+        })
+        .collect()
+}

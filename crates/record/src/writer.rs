@@ -102,6 +102,20 @@ impl<W: Write + Seek> Recorder<W> {
         })
     }
 
+    /// Writes an MCAP metadata record `name` (e.g. the build that made the recording; `mcap
+    /// info` and [`crate::read_metadata`] show it).
+    pub fn write_metadata(
+        &mut self,
+        name: &str,
+        entries: BTreeMap<String, String>,
+    ) -> Result<(), RecordError> {
+        let metadata = mcap::records::Metadata {
+            name: name.to_owned(),
+            metadata: entries,
+        };
+        Ok(self.writer.write_metadata(&metadata)?)
+    }
+
     /// Writes `msg` as JSON on `topic`, with schema `schema_name` (encoding `jsonschema`).
     ///
     /// The schema and channel are registered on the first use of the topic; later calls must

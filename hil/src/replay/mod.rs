@@ -153,7 +153,12 @@ pub fn diagnose_file(
     let truncation = read
         .truncated
         .then(|| read.stop_reason.unwrap_or_else(|| "cut short".into()));
-    let verified = verify.then(|| verify::verify(&messages));
+    let verified = if verify {
+        let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+        Some(verify::verify(&messages, &record::read_metadata(&bytes)))
+    } else {
+        None
+    };
     Ok((
         diagnose(&messages, &scenario, truncation, options),
         scenario,

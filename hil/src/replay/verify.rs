@@ -3,7 +3,7 @@
 //! build gives the same decisions bit for bit; a decision that comes out different points at a
 //! different build, or at an input the payload used but did not record.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 use record::RecordedMessage;
 use serde::Serialize;
@@ -28,6 +28,10 @@ pub struct VerifyReport {
     pub differ: u64,
     /// The first few that differ.
     pub first_differences: Vec<Difference>,
+    /// The build that made the recording (its MCAP metadata), when it says.
+    pub recorded_by: Option<String>,
+    /// The build verifying it.
+    pub verified_by: String,
 }
 
 /// One decision that did not come out the same.
@@ -63,6 +67,16 @@ impl VerifyReport {
             s += &format!(", {} unreadable", self.unreadable);
         }
         s.push('\n');
+        match &self.recorded_by {
+            Some(b) if *b != self.verified_by => {
+                s += &format!(
+                    "  recorded by {b}, verified with {}: another build\n",
+                    self.verified_by
+                )
+            }
+            Some(b) => s += &format!("  recorded and verified by {b}\n"),
+            None => s += "  the recording does not say which build made it\n",
+        }
         for d in &self.first_differences {
             s += &format!(
                 "  UAV {} at {:.2} s: {} differ\n",
@@ -78,9 +92,20 @@ impl VerifyReport {
     }
 }
 
-/// Makes every recorded decision again (see the module docs).
-pub fn verify(messages: &[RecordedMessage]) -> VerifyReport {
-    let mut report = VerifyReport::default();
+/// Makes every recorded decision again (see the module docs); `metadata` is the recording's
+/// (see [`record::read_metadata`]).
+pub fn verify(
+    messages: &[RecordedMessage],
+    metadata: &[(String, BTreeMap<String, String>)],
+) -> VerifyReport {
+    let mut report = VerifyReport {
+        recorded_by: metadata
+            .iter()
+            .find(|(name, _)| name == crate::BUILD_METADATA)
+            .map(|(_, m)| crate::describe_build(m)),
+        verified_by: crate::describe_build(&crate::build_metadata()),
+        ..VerifyReport::default()
+    };
     let mut uavs = BTreeSet::new();
     for m in messages {
         let Some(id) = crate::judging::uav_of(&m.topic) else {
