@@ -31,6 +31,7 @@
 
 mod error;
 pub mod foxglove;
+pub mod fuzzing;
 mod reader;
 mod schema;
 pub mod topics;

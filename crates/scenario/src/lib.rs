@@ -24,6 +24,7 @@ mod builtin;
 mod error;
 mod file;
 mod forms;
+pub mod fuzzing;
 pub mod geometry;
 mod model;
 mod parse;
