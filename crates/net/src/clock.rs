@@ -101,8 +101,14 @@ pub fn check_speed(speed: f64) -> Result<f64, String> {
     if speed.is_finite() && (lo..=hi).contains(&speed) {
         Ok(speed)
     } else {
+        // `1e-300`, not three hundred digits.
+        let shown = if speed.is_finite() && speed != 0.0 && !(1e-3..1e9).contains(&speed.abs()) {
+            format!("{speed:e}")
+        } else {
+            format!("{speed}")
+        };
         Err(format!(
-            "--speed {speed}: must be a number from {lo} to {hi} (sim seconds per wall second)"
+            "--speed {shown}: must be a number from {lo} to {hi} (sim seconds per wall second)"
         ))
     }
 }

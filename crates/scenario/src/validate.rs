@@ -18,6 +18,15 @@ use crate::spans::FieldPath;
 /// The longest run a scenario may ask for (s): a week of sim time; longer is a typo (1e300).
 pub const MAX_DURATION_S: f64 = 604_800.0;
 
+/// A number as a person reads it in an error: `1e300`, not three hundred digits.
+pub(crate) fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-3..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// One semantic problem, located by field path.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Issue {
@@ -43,26 +52,29 @@ impl Checker {
         if v.is_finite() {
             true
         } else {
-            self.fail(path, format!("must be a finite number, got {v}"));
+            self.fail(path, format!("must be a finite number, got {}", number(v)));
             false
         }
     }
 
     fn positive(&mut self, path: &FieldPath, v: f64) {
         if self.finite(path, v) && v <= 0.0 {
-            self.fail(path, format!("must be > 0, got {v}"));
+            self.fail(path, format!("must be > 0, got {}", number(v)));
         }
     }
 
     fn non_negative(&mut self, path: &FieldPath, v: f64) {
         if self.finite(path, v) && v < 0.0 {
-            self.fail(path, format!("must be >= 0, got {v}"));
+            self.fail(path, format!("must be >= 0, got {}", number(v)));
         }
     }
 
     fn probability(&mut self, path: &FieldPath, v: f64) {
         if self.finite(path, v) && !(0.0..=1.0).contains(&v) {
-            self.fail(path, format!("must be a probability in [0, 1], got {v}"));
+            self.fail(
+                path,
+                format!("must be a probability in [0, 1], got {}", number(v)),
+            );
         }
     }
 
@@ -109,7 +121,7 @@ pub(crate) fn build(f: FileScenario) -> (Scenario, Vec<Issue>) {
             &root.key("duration_s"),
             format!(
                 "must be at most {MAX_DURATION_S} s (a week of sim time), got {}",
-                f.duration_s
+                number(f.duration_s)
             ),
         );
     }
@@ -577,4 +589,19 @@ fn check_gcs(c: &mut Checker, g: &GcsTimeline, duration_s: f64, at: &FieldPath) 
         }
     }
     // With no recovery option there is no landing either: the run ends at duration_s.
+}
+
+#[cfg(test)]
+mod number_tests {
+    use super::number;
+
+    #[test]
+    fn numbers_in_errors_stay_short() {
+        assert_eq!(number(1e300), "1e300");
+        assert_eq!(number(1e-300), "1e-300");
+        assert_eq!(number(-2.5), "-2.5");
+        assert_eq!(number(604_800.0), "604800");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(f64::NAN), "NaN");
+    }
 }
