@@ -33,6 +33,7 @@ mod error;
 pub mod foxglove;
 pub mod fuzzing;
 mod reader;
+mod sane;
 mod schema;
 pub mod topics;
 mod writer;

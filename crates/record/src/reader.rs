@@ -56,11 +56,19 @@ pub struct ReadOutcome {
 /// Only bytes that are not MCAP at all are an error.
 pub fn read_all(bytes: &[u8]) -> Result<ReadOutcome, ReadError> {
     check_magic(bytes)?;
-    Ok(read_stream(Cursor::new(bytes)))
+    let sane = crate::sane::sane_prefix(bytes);
+    let mut outcome = read_stream(Cursor::new(&bytes[..sane]));
+    if sane < bytes.len() && outcome.stop_reason.is_none() {
+        outcome.truncated = true;
+        outcome.stop_reason = Some(format!(
+            "the record at byte {sane} is cut short or has a length past its end"
+        ));
+    }
+    Ok(outcome)
 }
 
-/// Reads every message of the recording at `path` (see [`read_all`]), streaming the file:
-/// memory holds one chunk plus the messages returned.
+/// Reads every message of the recording at `path` (see [`read_all`]; the file is read whole,
+/// so its records' lengths are checked before they are parsed).
 pub fn read_file(path: &Path) -> Result<ReadOutcome, ReadError> {
     let mut file = File::open(path)?;
     let mut head = Vec::with_capacity(MAGIC.len());
@@ -69,7 +77,9 @@ pub fn read_file(path: &Path) -> Result<ReadOutcome, ReadError> {
         .read_to_end(&mut head)?;
     check_magic(&head)?;
     file.seek(SeekFrom::Start(0))?;
-    Ok(read_stream(BufReader::new(file)))
+    let mut bytes = Vec::new();
+    BufReader::new(file).read_to_end(&mut bytes)?;
+    read_all(&bytes)
 }
 
 /// `Err(NotMcap)` unless `bytes` starts with the MCAP magic, or is a prefix of it (a file
@@ -134,7 +144,11 @@ pub fn summary_counts(bytes: &[u8]) -> Result<Option<BTreeMap<String, u64>>, Rea
     if !bytes.starts_with(MAGIC) {
         return Err(ReadError::NotMcap);
     }
-    if bytes.len() < 2 * MAGIC.len() || !bytes.ends_with(MAGIC) {
+    if bytes.len() < 2 * MAGIC.len()
+        || !bytes.ends_with(MAGIC)
+        || crate::sane::sane_prefix(bytes) < bytes.len()
+        || !crate::sane::summary_is_sane(bytes)
+    {
         return Ok(None);
     }
     let Some(summary) = Summary::read(bytes).map_err(ReadError::Summary)? else {
@@ -157,8 +171,9 @@ pub fn summary_counts(bytes: &[u8]) -> Result<Option<BTreeMap<String, u64>>, Rea
 /// The metadata records of a recording (name, entries), in file order; a recording cut short
 /// gives those before the cut.
 pub fn read_metadata(bytes: &[u8]) -> Vec<(String, BTreeMap<String, String>)> {
+    let sane = &bytes[..crate::sane::sane_prefix(bytes)];
     let Ok(reader) = mcap::read::LinearReader::new_with_options(
-        bytes,
+        sane,
         mcap::read::Options::IgnoreEndMagic.into(),
     ) else {
         return Vec::new();

@@ -2,12 +2,42 @@
 //! through the reader's properties, on stable, without libFuzzer.
 //! `RECORD_WRITE_FUZZ_CORPUS=1 cargo test -p record --test fuzz_corpus` writes the seeds.
 
+// The one `unsafe` here: a counting global allocator for the allocation bound below.
+#![allow(unsafe_code)]
+
 mod common;
 
+use std::alloc::{GlobalAlloc, Layout, System};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use record::RecorderConfig;
+
+/// The largest single allocation of this test binary, so a reader that reserves gigabytes
+/// for a length read from a crafted file is caught even where the kernel would allow it.
+struct Largest;
+
+static LARGEST: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Largest {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        LARGEST.fetch_max(layout.size(), Ordering::Relaxed);
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `alloc` above, with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Largest = Largest;
+
+/// What a damaged length may make the reader reserve: one record of the largest size it
+/// accepts (`record::MAX_RECORD_BYTES`, e.g. a chunk's stated uncompressed size), plus slack.
+const BOUND: usize = record::MAX_RECORD_BYTES + (1 << 20);
 
 fn corpus() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/read")
@@ -75,8 +105,15 @@ fn committed_corpus_keeps_the_reader_properties() {
     for entry in std::fs::read_dir(corpus()).expect("the committed corpus") {
         let path = entry.unwrap().path();
         let bytes = std::fs::read(&path).unwrap();
+        LARGEST.store(0, Ordering::Relaxed);
         let result = std::panic::catch_unwind(|| record::fuzzing::check_reader_properties(&bytes));
         assert!(result.is_ok(), "{} breaks a property", path.display());
+        let largest = LARGEST.load(Ordering::Relaxed);
+        assert!(
+            largest <= BOUND,
+            "{}: an allocation of {largest} bytes",
+            path.display()
+        );
         n += 1;
     }
     assert!(n >= seeds().len(), "{n} corpus files");
@@ -91,4 +128,30 @@ fn committed_corpus_keeps_the_reader_properties() {
     let meta = record::read_metadata(&file);
     assert_eq!(meta.len(), 1);
     assert_eq!(meta[0].0, "swarm-hil.build");
+}
+
+/// The inputs with which the fuzzer made mcap 0.26 reserve 2-4 GB for a string length
+/// (`fuzz/known-oom/`): read now within the reader's bound (the lengths are checked against
+/// their records first, `src/sane.rs`).
+#[test]
+fn crafted_lengths_allocate_nothing_large() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/known-oom");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("fuzz/known-oom") {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "md") {
+            continue;
+        }
+        let bytes = std::fs::read(&path).unwrap();
+        LARGEST.store(0, Ordering::Relaxed);
+        record::fuzzing::check_reader_properties(&bytes);
+        let largest = LARGEST.load(Ordering::Relaxed);
+        assert!(
+            largest <= BOUND,
+            "{}: an allocation of {largest} bytes",
+            path.display()
+        );
+        n += 1;
+    }
+    assert_eq!(n, 6, "the six known inputs");
 }
