@@ -39,6 +39,23 @@ static GLOBAL: Largest = Largest;
 /// accepts (`record::MAX_RECORD_BYTES`, e.g. a chunk's stated uncompressed size), plus slack.
 const BOUND: usize = record::MAX_RECORD_BYTES + (1 << 20);
 
+/// Reads the file at `path` through the reader's properties and checks that no allocation
+/// went past [`BOUND`]. One at a time: the allocation counter is global to the binary.
+fn read_within_bound(path: &std::path::Path) {
+    static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let bytes = std::fs::read(path).unwrap();
+    LARGEST.store(0, Ordering::Relaxed);
+    let result = std::panic::catch_unwind(|| record::fuzzing::check_reader_properties(&bytes));
+    assert!(result.is_ok(), "{} breaks a property", path.display());
+    let largest = LARGEST.load(Ordering::Relaxed);
+    assert!(
+        largest <= BOUND,
+        "{}: an allocation of {largest} bytes",
+        path.display()
+    );
+}
+
 fn corpus() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/read")
 }
@@ -104,16 +121,7 @@ fn committed_corpus_keeps_the_reader_properties() {
     let mut n = 0;
     for entry in std::fs::read_dir(corpus()).expect("the committed corpus") {
         let path = entry.unwrap().path();
-        let bytes = std::fs::read(&path).unwrap();
-        LARGEST.store(0, Ordering::Relaxed);
-        let result = std::panic::catch_unwind(|| record::fuzzing::check_reader_properties(&bytes));
-        assert!(result.is_ok(), "{} breaks a property", path.display());
-        let largest = LARGEST.load(Ordering::Relaxed);
-        assert!(
-            largest <= BOUND,
-            "{}: an allocation of {largest} bytes",
-            path.display()
-        );
+        read_within_bound(&path);
         n += 1;
     }
     assert!(n >= seeds().len(), "{n} corpus files");
@@ -142,15 +150,7 @@ fn crafted_lengths_allocate_nothing_large() {
         if path.extension().is_some_and(|e| e == "md") {
             continue;
         }
-        let bytes = std::fs::read(&path).unwrap();
-        LARGEST.store(0, Ordering::Relaxed);
-        record::fuzzing::check_reader_properties(&bytes);
-        let largest = LARGEST.load(Ordering::Relaxed);
-        assert!(
-            largest <= BOUND,
-            "{}: an allocation of {largest} bytes",
-            path.display()
-        );
+        read_within_bound(&path);
         n += 1;
     }
     assert_eq!(n, 6, "the six known inputs");

@@ -143,8 +143,11 @@ pub fn diagnose_file(
     options: &Options,
     verify: bool,
 ) -> Result<(Diagnosis, scenario::Scenario, Option<verify::VerifyReport>)> {
-    let read = record::read_file(path)
-        .map_err(|e| anyhow!("{}: not a readable recording: {e}", path.display()))?;
+    // Read once: the messages and, for `verify`, the metadata come from the same bytes.
+    let unreadable =
+        |e: &dyn std::fmt::Display| anyhow!("{}: not a readable recording: {e}", path.display());
+    let bytes = std::fs::read(path).map_err(|e| unreadable(&e))?;
+    let read = record::read_all(&bytes).map_err(|e| unreadable(&e))?;
     let scenario = scenario_of(&read.messages)
         .with_context(|| format!("{}: no usable scenario in the recording", path.display()))?;
     let mut messages = read.messages;
@@ -153,12 +156,7 @@ pub fn diagnose_file(
     let truncation = read
         .truncated
         .then(|| read.stop_reason.unwrap_or_else(|| "cut short".into()));
-    let verified = if verify {
-        let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-        Some(verify::verify(&messages, &record::read_metadata(&bytes)))
-    } else {
-        None
-    };
+    let verified = verify.then(|| verify::verify(&messages, &record::read_metadata(&bytes)));
     Ok((
         diagnose(&messages, &scenario, truncation, options),
         scenario,
