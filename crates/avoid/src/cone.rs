@@ -20,8 +20,9 @@ pub(crate) enum Shape {
         left: DVec2,
         lock: Lock,
     },
-    /// Closer than the planning radius: `(v - apex)·axis` must not exceed `-speed` (`speed > 0`
-    /// inside the safe distance: move apart; `0` in the margin band: do not close in).
+    /// Closer than the planning radius: `(v - apex)·axis` must not exceed `-speed` (inside
+    /// the safe distance the separation speed; in the margin band from 0 at its outer edge up
+    /// to the separation speed).
     KeepApart {
         apex: DVec2,
         axis: DVec2,

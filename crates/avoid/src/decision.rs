@@ -85,7 +85,8 @@ pub enum ConstraintKind {
     /// Cone plus region S2: the UAVs were already passing each other on the left (outside the
     /// cone), and keep doing so rather than cross the cone.
     ConeLeftKept,
-    /// Within the planning radius (margin band): do not close in.
+    /// Within the planning radius (margin band): open, faster the deeper in the band (0 at its
+    /// outer edge, the separation speed at the safe distance).
     NoCloser,
     /// Closer than the safe distance: move apart (Step 2).
     MoveApart,

@@ -85,6 +85,34 @@ fn effort(own: u8, other: u8, variant: Variant) -> f64 {
     }
 }
 
+/// How far a neighbour may be from where its report, extrapolated, puts it (m): since its
+/// GPS time it may have changed its velocity by up to the acceleration limit, so the error
+/// grows as `a·age²/2`, and at most as `V_M·age`. It widens the margin of that neighbour only
+/// (a fresh report costs nothing; a 2 s outage at 2 m/s² adds 4 m). Without an acceleration
+/// limit nothing bounds the change, and the margin alone is kept.
+fn staleness_growth(rp: &Resolved, age_s: f64) -> f64 {
+    let age = age_s.max(0.0);
+    let accel = rp.dv / rp.period;
+    if !accel.is_finite() {
+        return 0.0;
+    }
+    (0.5 * accel * age * age).min(rp.vmax * age)
+}
+
+/// Opening speed asked of a pair inside the margin band, at distance `dist` between the safe
+/// distance and the planning radius: 0 at the band's outer edge, rising linearly to the
+/// separation speed at the safe distance, where the move-apart constraint takes over with the
+/// same speed. A flat "do not close in" let gusts, tracking errors and stale positions carry a
+/// pair through the whole band with nothing pushing back; the ramp is a restoring force that
+/// grows with the intrusion.
+fn band_opening_speed(separation: f64, dist: f64, safe: f64, r_plan: f64) -> f64 {
+    let width = r_plan - safe;
+    if width <= 0.0 {
+        return separation;
+    }
+    separation * ((r_plan - dist) / width).clamp(0.0, 1.0)
+}
+
 /// Step 1–3: neighbours inside the 3-D gate become cones (or keep-apart half-planes when
 /// closer than the planning radius).
 pub(crate) fn gather_neighbours(
@@ -135,7 +163,7 @@ pub(crate) fn gather_neighbours(
         };
         // Section 3.3.1: the pair's safe distance r_A + r_B.
         let safe = own.radius_m + nb.radius_m;
-        let r_plan = safe + rp.margin;
+        let r_plan = safe + rp.margin + staleness_growth(rp, nb.age_s);
         let phys = Phys::Moving { d, vb, r: safe };
         let (shape, kind) = if dist < safe {
             decision.intruders += 1;
@@ -152,7 +180,7 @@ pub(crate) fn gather_neighbours(
                 Shape::KeepApart {
                     apex,
                     axis,
-                    speed: 0.0,
+                    speed: band_opening_speed(rp.separation, dist, safe, r_plan),
                 },
                 ConstraintKind::NoCloser,
             )

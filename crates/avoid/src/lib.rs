@@ -40,8 +40,11 @@
 //!    UAVs' `radius_m`; obstacles use `safe_distance_m` instead) gives a
 //!    keep-apart constraint: the relative velocity must point away from it at
 //!    `separation_speed_mps` until the safe distance is restored ([`DecisionMode::Separating`]).
-//!    Between the safe distance and the planning radius (`+ margin_m`) the constraint only
-//!    forbids closing in.
+//!    Between the safe distance and the planning radius (`+ margin_m`) the pair must open at
+//!    a speed that grows linearly from 0 at the planning radius to `separation_speed_mps` at
+//!    the safe distance (a restoring force against gusts, tracking errors and stale
+//!    positions). A neighbour's margin grows with the age of its report by `a·age²/2` (at most
+//!    `V_M·age`; `a` = `max_accel_mps2`): how far it may have manoeuvred since.
 //! 3. **Moving vehicles** (3.3.1, Figure 6): the collision cone of the two tangents to the
 //!    circle of radius `r_A + r_B + margin` around `B`, translated by the apex `v_B` (classic VO,
 //!    [`Variant::Vo`], the paper's choice) or `(v_A + v_B)/2` (reciprocal, [`Variant::Rvo`]).

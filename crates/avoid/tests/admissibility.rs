@@ -28,8 +28,8 @@ struct Case {
     own_priority: u8,
     own_radius: f64,
     desired: DVec2,
-    /// Position, velocity, priority, radius.
-    others: Vec<(DVec2, DVec2, u8, f64)>,
+    /// Position, velocity, priority, radius, age of the report (s).
+    others: Vec<(DVec2, DVec2, u8, f64, f64)>,
     variant: Variant,
     accel: f64,
     pass_on_right: bool,
@@ -72,7 +72,16 @@ fn polygon() -> impl Strategy<Value = ObstacleShape> {
 fn case() -> impl Strategy<Value = Case> {
     (
         (vel(), 1u8..=3, 3.0f64..12.0, vel()),
-        prop::collection::vec((pos(90.0), vel(), 1u8..=3, 3.0f64..12.0), 0..10),
+        prop::collection::vec(
+            (
+                pos(90.0),
+                vel(),
+                1u8..=3,
+                3.0f64..12.0,
+                prop_oneof![Just(0.0), 0.0f64..3.0],
+            ),
+            0..10,
+        ),
         prop_oneof![Just(Variant::Vo), Just(Variant::Rvo)],
         prop_oneof![Just(2.0), Just(f64::INFINITY)],
         prop::bool::weighted(0.8),
@@ -131,12 +140,12 @@ fn check(c: &Case, stats: &RefCell<Stats>) -> Result<(), TestCaseError> {
         radius_m: c.own_radius,
     };
     let nbs: Vec<Neighbour> = (c.others.iter().enumerate())
-        .map(|(i, &(q, w, priority, radius_m))| Neighbour {
+        .map(|(i, &(q, w, priority, radius_m, age_s))| Neighbour {
             id: i as u32 + 2,
             position: q.extend(50.0),
             velocity: w.extend(0.0),
             priority,
-            age_s: 0.0,
+            age_s,
             radius_m,
         })
         .collect();

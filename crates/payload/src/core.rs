@@ -627,6 +627,10 @@ impl Payload {
         let neighbours: Vec<avoid::Neighbour> = self
             .fusion
             .neighbours(now_s)
+            // A UAV on the ground (waiting for launch, or landed on its pad) is no conflict,
+            // as for the judge: counting it kept a UAV landing beside a landed one from its
+            // own pad for good.
+            .filter(|(e, _)| !matches!(e.mode, UavMode::Ground | UavMode::Landed))
             .map(|(e, age_s)| avoid::Neighbour {
                 id: e.id,
                 position: DVec3::from(e.position),

@@ -9,9 +9,10 @@
 //! arrived (`status::ARRIVED`), not where the waypoint is, so the holder yields whenever it
 //! could be in the way: the neighbour is still in its mission, not arrived, within
 //! [`NEAR_WAYPOINT_FACTOR`] × the safe distance of its waypoint, and that waypoint may lie
-//! within the safe distance of the holder. The holder then holds [`STEP_ASIDE_FACTOR`] × the
-//! safe distance further from that neighbour, and goes back once it has not been in the way for
-//! [`YIELD_S`]. Two arrived UAVs never yield to each other, so nothing oscillates.
+//! within the safe distance of the holder. The holder then holds on the far side of the
+//! neighbour, [`STEP_ASIDE_FACTOR`] × the safe distance beyond the neighbour's distance to its
+//! waypoint (so clear of that waypoint wherever it is), moving the hold while it is still in
+//! the way, and goes back once it has not been in the way for [`YIELD_S`]. Two arrived UAVs never yield to each other, so nothing oscillates.
 
 use glam::DVec2;
 use proto::uav_to_uav::{Entry, UavMode, status};
@@ -66,18 +67,19 @@ impl MakeWay {
         let mut started_for = None;
         if let Some(n) = blocked {
             let from = DVec2::new(n.position[0], n.position[1]);
-            match &mut self.aside {
-                Some(a) => a.until_s = now_s + YIELD_S,
-                None => {
-                    let away = (own - from).try_normalize().unwrap_or(DVec2::X);
-                    self.aside = Some(Aside {
-                        for_id: n.id,
-                        hold: goal + away * STEP_ASIDE_FACTOR * safe_m,
-                        until_s: now_s + YIELD_S,
-                    });
-                    started_for = Some(n.id);
-                }
+            let away = (own - from).try_normalize().unwrap_or(DVec2::X);
+            // The neighbour's waypoint is somewhere within `cost` of it: a hold that far plus
+            // the step from the neighbour is clear of it wherever it is. (A step from the own
+            // goal could land on that waypoint: the two then stood off for good.)
+            let hold = from + away * (f64::from(n.cost) + STEP_ASIDE_FACTOR * safe_m);
+            if self.aside.is_none() {
+                started_for = Some(n.id);
             }
+            self.aside = Some(Aside {
+                for_id: n.id,
+                hold,
+                until_s: now_s + YIELD_S,
+            });
         }
         if self.aside.is_some_and(|a| now_s > a.until_s) {
             self.aside = None;
@@ -134,15 +136,37 @@ mod tests {
         let n = nb(7, [-20.0, 0.0], 22.0, 0);
         let y = mw.hold(10.0, goal, goal, 15.0, [n].iter());
         assert_eq!(y.started_for, Some(7));
-        assert_eq!(y.hold, DVec2::new(30.0, 0.0));
-        // Still in the way: the same place, not started again.
-        let y = mw.hold(11.0, DVec2::new(5.0, 0.0), goal, 15.0, [n].iter());
-        assert_eq!((y.hold, y.started_for), (DVec2::new(30.0, 0.0), None));
+        // 22 m (its distance to its waypoint) + 30 m beyond the neighbour.
+        assert_eq!(y.hold, DVec2::new(32.0, 0.0));
+        // Still in the way, the neighbour closer to its waypoint: the hold follows, not
+        // started again.
+        let closer = nb(7, [-10.0, 0.0], 12.0, 0);
+        let y = mw.hold(11.0, DVec2::new(5.0, 0.0), goal, 15.0, [closer].iter());
+        assert_eq!((y.hold, y.started_for), (DVec2::new(32.0, 0.0), None));
         // The neighbour got there and moved on: back after YIELD_S.
         let gone = nb(7, [0.0, 0.0], 0.5, status::ARRIVED);
-        assert_eq!(mw.hold(30.0, goal, goal, 15.0, [gone].iter()).hold.x, 30.0);
+        assert_eq!(mw.hold(30.0, goal, goal, 15.0, [gone].iter()).hold.x, 32.0);
         assert_eq!(mw.hold(31.5, goal, goal, 15.0, [gone].iter()).hold, goal);
         assert_eq!(mw.for_id(), None);
+    }
+
+    #[test]
+    fn the_hold_is_clear_of_the_neighbours_waypoint_wherever_it_is() {
+        // The holder's goal lies between the neighbour and the neighbour's waypoint; the old
+        // step from the own goal could end on that waypoint.
+        let goal = DVec2::ZERO;
+        for k in 0..16 {
+            let a = f64::from(k) * std::f64::consts::TAU / 16.0;
+            let at = DVec2::from_angle(a) * 12.0;
+            let cost = 25.0_f32;
+            let n = nb(7, [at.x, at.y], cost, 0);
+            let mut mw = MakeWay::default();
+            let hold = mw.hold(0.0, goal, goal, 15.0, [n].iter()).hold;
+            for j in 0..32 {
+                let waypoint = at + DVec2::from_angle(f64::from(j) * 0.2) * f64::from(cost);
+                assert!(hold.distance(waypoint) >= 30.0 - 1e-9, "{k} {j}: {hold:?}");
+            }
+        }
     }
 
     #[test]

@@ -201,7 +201,15 @@ impl Oracle {
                 DVec2::NEG_X
             };
             let safe = own.radius_m + nb.radius_m;
-            let plan = safe + p.margin_m;
+            // The margin widens with the report's age: the neighbour may have accelerated at
+            // the limit since (a·t²/2, at most V_M·t; nothing without a limit).
+            let age = nb.age_s.max(0.0);
+            let stale = if p.max_accel_mps2.is_finite() {
+                (0.5 * p.max_accel_mps2 * age * age).min(p.max_speed_mps * age)
+            } else {
+                0.0
+            };
+            let plan = safe + p.margin_m + stale;
             let what = format!("neighbour {}", nb.id);
             if dist < safe {
                 let r = keep_apart(apex, axis, separation);
@@ -209,7 +217,14 @@ impl Oracle {
                 continue;
             }
             if dist <= plan {
-                let r = keep_apart(apex, axis, 0.0);
+                // In the band: open at a speed rising from 0 (outer edge) to the separation
+                // speed (safe distance).
+                let depth = if plan > safe {
+                    (plan - dist) / (plan - safe)
+                } else {
+                    1.0
+                };
+                let r = keep_apart(apex, axis, separation * depth);
                 push(what, r.clone(), r);
                 continue;
             }
