@@ -291,7 +291,7 @@ fn fallback(
         }
         active
             .iter()
-            .map(|a| phys_time(a, v, ctx))
+            .map(|a| fallback_time(a, v, ctx))
             .fold(f64::INFINITY, f64::min)
     };
     let mut best_t = f64::NEG_INFINITY;
@@ -310,9 +310,27 @@ fn fallback(
         (best_v, best_t) = (Some(v), t);
     }
     decision.fallback = Some(Fallback::LongestTimeToCollision {
-        time_to_collision_s: best_t.is_finite().then_some(best_t),
+        // Negative: a keep-apart constraint is still short of its opening speed (see
+        // `fallback_time`): reported as 0, already too close.
+        time_to_collision_s: best_t.is_finite().then_some(best_t.max(0.0)),
     });
     best_v
+}
+
+/// The fallback's rank of `v` against one constraint. A neighbour already inside the
+/// planning radius (a keep-apart constraint) ranks by how far `v` falls short of the opening
+/// speed it asks for, as a negative time, below every velocity that meets it: the pair that is
+/// close now comes before cones further off. (Ranked by time alone, opening by 1 cm/s from an
+/// intruder counted as "never colliding", and the search spent the fallback on a cone 70 m
+/// away while the intruder, whose report was a little off, kept closing.)
+fn fallback_time(a: &Active, v: DVec2, ctx: &Ctx<'_>) -> f64 {
+    if let Shape::KeepApart { apex, axis, speed } = a.shape {
+        let shortfall = (v - apex).dot(axis) + speed;
+        if shortfall > 0.0 {
+            return -shortfall;
+        }
+    }
+    phys_time(a, v, ctx)
 }
 
 /// How safe a velocity is from the static obstacles, best first.

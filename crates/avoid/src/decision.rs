@@ -40,10 +40,12 @@ pub enum Fallback {
     /// candidate (the cheaper on ties), refined by a local search. Safety first: if any
     /// candidate (stopping is one) keeps clear of every obstacle's cone, only those count;
     /// else, if any can still brake before an obstacle's safe width (a stop at the
-    /// acceleration limit begun one command period later), only those.
+    /// acceleration limit begun one command period later), only those. Neighbours already
+    /// within the planning radius come first: a velocity short of a keep-apart constraint's
+    /// opening speed ranks below every one that meets them all, the smaller shortfall better.
     LongestTimeToCollision {
         /// That earliest time, `None` if the chosen velocity never loses the safe distance
-        /// (it only violates a margin or a keep-apart speed).
+        /// (it only violates a margin or a cone); 0 when it is short of a keep-apart speed.
         time_to_collision_s: Option<f64>,
     },
     /// The own position was not finite, or the own radius not finite or negative: the UAV is

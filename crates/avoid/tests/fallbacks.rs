@@ -244,3 +244,35 @@ fn longest_time_to_collision_never_heads_into_an_obstacle() {
         }
     }
 }
+
+#[test]
+fn longest_time_to_collision_opens_from_an_intruder_first() {
+    // The converging ring leaves no admissible velocity; a neighbour 12 m east is already
+    // inside the safe distance. The fallback must open from it at the separation speed before
+    // it weighs the ring's cones: ranked by time alone, any velocity opening from it by 1 cm/s
+    // counted as never colliding with it.
+    let mut nbs = converging_ring();
+    nbs.push(nb(20, DVec2::new(12.0, 0.0), DVec2::ZERO));
+    let p = Params {
+        max_accel_mps2: f64::INFINITY,
+        ..Params::default()
+    };
+    let own = agent(DVec2::ZERO, DVec2::new(1.0, 0.5));
+    let d = decide(
+        &p,
+        &own,
+        DVec3::new(5.0, 0.0, 0.0),
+        &nbs,
+        &Obstacles::empty(),
+    );
+    assert_command_sane(&p, &d);
+    assert!(
+        matches!(d.fallback, Some(Fallback::LongestTimeToCollision { .. })),
+        "{d:?}"
+    );
+    let opening = -d.chosen.x;
+    assert!(
+        opening >= p.separation_speed_mps - 1e-9,
+        "opens at {opening} m/s: {d:?}"
+    );
+}
