@@ -32,9 +32,11 @@ fn replayed(dir: &std::path::Path) -> judge::Judgement {
 
 #[test]
 fn an_obstacle_intrusion_fails() {
-    // A plant that cannot turn in time (0.1 m/s²) carries UAVs into Case 4's 30 m circle.
+    // A plant that can hardly turn (0.05 m/s²: 100 s to stop from 5 m/s) carries UAVs that
+    // dodge each other in Case 4's crowd into its 30 m circle. (At 0.1 m/s² the avoidance
+    // now keeps them out of it, 5.4 m off at the closest.)
     let mut s = case4();
-    s.plant.accel_limit_mps2 = Some(0.1);
+    s.plant.accel_limit_mps2 = Some(0.05);
     let dir = out("intrusion");
     let summary = simulate_to_dir(&s, &options(1), &dir).unwrap();
     let j = &summary.judgement;
@@ -50,8 +52,31 @@ fn an_obstacle_intrusion_fails() {
         svg.contains("obstacle violation"),
         "no mark in the flight plot"
     );
-    assert_eq!(replayed(&dir).obstacle_violations, j.obstacle_violations);
+    assert_same_encounters(&replayed(&dir).obstacle_violations, &j.obstacle_violations);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The same obstacle encounters, times equal to the recording's nanosecond stamps (the sim's
+/// judge sees k·T, the replay's the stamp: 119.00000000000001 against 119.0).
+fn assert_same_encounters(replay: &[judge::ObstacleEncounter], sim: &[judge::ObstacleEncounter]) {
+    assert_eq!(replay.len(), sim.len(), "{replay:?} against {sim:?}");
+    for (r, s) in replay.iter().zip(sim) {
+        let what = format!("{r:?} against {s:?}");
+        assert_eq!(
+            (r.uav, r.obstacle, r.inside),
+            (s.uav, s.obstacle, s.inside),
+            "{what}"
+        );
+        for (a, b) in [
+            (r.t_start_s, s.t_start_s),
+            (r.t_end_s, s.t_end_s),
+            (r.t_min_s, s.t_min_s),
+            (r.min_clearance_m, s.min_clearance_m),
+        ] {
+            assert!((a - b).abs() < 1e-6, "{what}");
+        }
+        assert_eq!(r.at, s.at, "{what}");
+    }
 }
 
 #[test]
