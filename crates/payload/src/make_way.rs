@@ -12,7 +12,8 @@
 //! within the safe distance of the holder. The holder then holds on the far side of the
 //! neighbour, [`STEP_ASIDE_FACTOR`] × the safe distance beyond the neighbour's distance to its
 //! waypoint (so clear of that waypoint wherever it is), moving the hold while it is still in
-//! the way, and goes back once it has not been in the way for [`YIELD_S`]. Two arrived UAVs never yield to each other, so nothing oscillates.
+//! the way, and goes back once it has not been in the way for [`YIELD_S`]. Two arrived UAVs
+//! never yield to each other, so nothing oscillates.
 
 use glam::DVec2;
 use proto::uav_to_uav::{Entry, UavMode, status};
