@@ -12,6 +12,7 @@ use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
 
 use crate::config::{GcsSilencePolicy, PayloadConfig};
 use crate::guidance;
+use crate::lost::{FleetModel, LostNeighbours};
 use crate::make_way::MakeWay;
 use crate::mission::{Mission, Rates};
 use crate::navigator::{Navigator, Replan, Steer};
@@ -84,6 +85,8 @@ pub struct Payload {
     steer: Option<Steer>,
     /// Holding at its goal, whether it steps aside for a neighbour.
     make_way: MakeWay,
+    /// Neighbours that fell silent in the air, kept clear of until they must have landed.
+    lost: LostNeighbours,
     /// Wind estimate: chosen ground velocities become air-relative commands.
     velocity_loop: VelocityLoop,
     /// GPS fixes blended with the velocity: the position every loop flies by.
@@ -131,6 +134,7 @@ impl Payload {
             navigator: Navigator::default(),
             steer: None,
             make_way: MakeWay::default(),
+            lost: LostNeighbours::default(),
             velocity_loop: VelocityLoop::default(),
             position_filter: PositionFilter::default(),
             ground_window: VecDeque::with_capacity(LANDING_WINDOW),
@@ -567,6 +571,12 @@ impl Payload {
         let position = DVec3::from(state.position);
         let velocity = DVec3::from(state.velocity);
         let max_speed = self.avoid_params().max_speed_mps;
+        let range_m = self.avoid_params().max_range_m;
+        self.lost.update(
+            self.fusion.neighbours(now_s).map(|(e, _)| e),
+            position,
+            range_m,
+        );
         let (climb, cruise, gains) = (self.climb_rate(), self.cruise_altitude(), self.config.gains);
         self.steer = None;
         let desired = match self.mode {
@@ -624,6 +634,7 @@ impl Payload {
             priority: self.priority(),
             radius_m,
         };
+        let hazards = self.lost_hazards(now_s, radius_m);
         let neighbours: Vec<avoid::Neighbour> = self
             .fusion
             .neighbours(now_s)
@@ -639,6 +650,7 @@ impl Payload {
                 age_s,
                 radius_m,
             })
+            .chain(hazards)
             .collect();
         let (obstacles, shapes) = self
             .mission
@@ -663,6 +675,30 @@ impl Payload {
             route: self.steer,
         });
         Wanted::Ground(chosen)
+    }
+
+    /// The neighbours lost in the air (see `lost`), as the avoidance sees them: UAVs that
+    /// cannot manoeuvre (the own UAV takes all of the avoidance), their radius widened by how far
+    /// from the prediction they may have stopped.
+    fn lost_hazards(&mut self, now_s: f64, radius_m: f64) -> Vec<avoid::Neighbour> {
+        let params = self.avoid_params();
+        let fleet = FleetModel::new(
+            1.0 / self.rates().heartbeat_hz,
+            params.max_accel_mps2,
+            self.config.ground_height_m,
+        );
+        self.lost
+            .hazards(now_s, &fleet)
+            .into_iter()
+            .map(|h| avoid::Neighbour {
+                id: h.id,
+                position: h.position,
+                velocity: h.velocity,
+                priority: u8::MAX,
+                age_s: 0.0,
+                radius_m: radius_m + h.spread_m,
+            })
+            .collect()
     }
 
     /// Where the mission wants the UAV: its route's waypoint, or, holding at the goal of a

@@ -16,3 +16,27 @@ pub struct VelocityCommand {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BridgeHello {}
+
+/// What a UAV's flight controller does when its payload's velocity commands stop, like PX4's
+/// offboard-loss failsafe (`COM_OF_LOSS_T`, then the loss action *Land*): after
+/// [`OffboardLoss::after_s`] without a command it brakes to a hold, holds
+/// [`OffboardLoss::hold_s`], then descends at [`OffboardLoss::descent_mps`] to the ground. A
+/// new command takes over again at any point. The plant emulates it, and every payload assumes
+/// it of a neighbour that fell silent, so the others can keep clear of a UAV whose payload died.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OffboardLoss {
+    /// Seconds without a command before the failsafe starts.
+    pub after_s: f64,
+    /// Seconds of hold before the landing.
+    pub hold_s: f64,
+    /// Descent rate of the landing, m/s.
+    pub descent_mps: f64,
+}
+
+/// The fleet's offboard-loss failsafe (PX4's defaults are 1 s and a 0.7 m/s landing; the hold
+/// gives a payload that was only starved of CPU the time to come back before the UAV descends).
+pub const OFFBOARD_LOSS: OffboardLoss = OffboardLoss {
+    after_s: 1.0,
+    hold_s: 5.0,
+    descent_mps: 1.0,
+};

@@ -129,8 +129,14 @@ impl<B: Clone> World<B> {
     /// Makes UAV `id` hold (zero velocity) from now on, pending commands forgotten: the plant's
     /// answer to a payload that fell silent.
     pub fn hold(&mut self, id: u32) {
+        self.override_command(id, [0.0; 3]);
+    }
+
+    /// Makes UAV `id` fly `velocity` from now on, pending commands forgotten: the flight
+    /// controller's own setpoint (a failsafe), until the payload commands again.
+    pub fn override_command(&mut self, id: u32, velocity: [f64; 3]) {
         self.pending.remove(&id);
-        self.plant.set_command(id, [0.0; 3]).ok();
+        self.plant.set_command(id, velocity).ok();
     }
 
     /// Commands that missed the step they were meant for.

@@ -79,6 +79,8 @@ pub struct PlantCounters {
     pub late_steps: u64,
     /// Times a UAV was made to hold because its payload fell silent.
     pub command_losses: u64,
+    /// Times such a UAV, still silent after the hold, was made to land.
+    pub offboard_landings: u64,
     /// Commands that reached the plant after the step they were meant for (a late payload).
     pub late_commands: u64,
     /// Datagrams dropped at the air socket because the plant's queue was full (a flood).
@@ -255,16 +257,14 @@ fn publish_states(
     }
 }
 
-/// Like a flight controller whose offboard setpoints stop (PX4's offboard-loss failsafe), a UAV
-/// whose payload sent no command for this long (sim s, and at least [`COMMAND_LOSS_WALL`] of wall
-/// time, so a payload briefly starved of CPU at a high `--speed` is not taken for dead) holds
-/// position instead of flying on with its last command.
-pub const COMMAND_LOSS_S: f64 = 1.0;
-/// See [`COMMAND_LOSS_S`].
+/// A payload counts as silent only after [`proto::uav_to_plant::OFFBOARD_LOSS`]'s `after_s` of
+/// sim time *and* this much wall time, so a payload briefly starved of CPU at a high `--speed` is
+/// not taken for dead.
 pub const COMMAND_LOSS_WALL: Duration = Duration::from_millis(500);
 
-/// Hands the payloads' new commands to the world (they fly from the next step); a UAV silent
-/// for [`COMMAND_LOSS_S`] is made to hold.
+/// Hands the payloads' new commands to the world (they fly from the next step). A UAV whose
+/// payload fell silent gets the flight controller's offboard-loss failsafe instead
+/// ([`proto::uav_to_plant::OFFBOARD_LOSS`]): hold, then land.
 fn drain_commands(
     endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
     world: &mut world::World<Vec<u8>>,
@@ -276,17 +276,9 @@ fn drain_commands(
     let t = world.t_s();
     for (&id, endpoint) in endpoints.iter_mut() {
         if let Some((last, at)) = last_command_s.get(&id).copied()
-            && t - last > COMMAND_LOSS_S
             && at.elapsed() > COMMAND_LOSS_WALL
-            && world.command(id).is_some_and(|c| c != [0.0; 3])
         {
-            tracing::warn!(
-                id,
-                t_s = t,
-                "no velocity command for {COMMAND_LOSS_S} s: holding"
-            );
-            counters.command_losses += 1;
-            world.hold(id);
+            apply_offboard_loss(world, counters, id, t - last);
         }
         loop {
             match endpoint.try_recv_command() {
@@ -310,6 +302,40 @@ fn drain_commands(
             }
         }
     }
+}
+
+/// The failsafe of a UAV whose last command is `silent_s` old: from `after_s` a hold, from
+/// `after_s + hold_s` a descent to the ground (each set once, when it starts).
+fn apply_offboard_loss(
+    world: &mut world::World<Vec<u8>>,
+    counters: &mut PlantCounters,
+    id: u32,
+    silent_s: f64,
+) {
+    let loss = proto::uav_to_plant::OFFBOARD_LOSS;
+    let descend = [0.0, 0.0, -loss.descent_mps];
+    let (setpoint, what) = if silent_s > loss.after_s + loss.hold_s {
+        (descend, "landing")
+    } else if silent_s > loss.after_s {
+        ([0.0; 3], "holding")
+    } else {
+        return;
+    };
+    if world.command(id) == Some(setpoint) {
+        return;
+    }
+    tracing::warn!(
+        id,
+        t_s = world.t_s(),
+        silent_s,
+        "no velocity command: {what}"
+    );
+    if setpoint == descend {
+        counters.offboard_landings += 1;
+    } else {
+        counters.command_losses += 1;
+    }
+    world.override_command(id, setpoint);
 }
 
 /// Waits (at most [`pacing::PATIENCE`]) until no paced payload is behind the plant's time, and

@@ -107,8 +107,8 @@ impl Proc {
         }
     }
 
-    /// Waits up to `grace` for it to end, then kills it.
-    pub fn wait_or_kill(&mut self, grace: Duration) {
+    /// Waits up to `grace` for it to end, then kills it. True if it had to be killed.
+    pub fn wait_or_kill(&mut self, grace: Duration) -> bool {
         let deadline = Instant::now() + grace;
         while self.exit.is_none() && Instant::now() < deadline {
             if self.poll().is_none() {
@@ -119,7 +119,9 @@ impl Proc {
             tracing::warn!(name = %self.name, "did not stop in time: killing it");
             let _ = self.child.kill();
             self.exit = self.child.wait().ok();
+            return true;
         }
+        false
     }
 
     /// The last `lines` lines of its log.

@@ -345,7 +345,8 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
         }
     }
     progress.finish();
-    shut_down(&mut procs);
+    notes.extend(shut_down(&mut procs));
+    notes.extend(sweep_own_namespace(&namespace));
     let recorder_ok = procs
         .iter()
         .any(|p| p.role == Role::Recorder && p.exit.is_some_and(|s| s.success()));
@@ -403,7 +404,8 @@ fn write_processes(
 /// what the others sent until the end). Each sender may take up to `net::CLOSE_WITHIN` to hand
 /// its link's backlog to a recorder that is behind (the grace covers it); the recorder gets
 /// longer: it drains its links (bounded by its own drain deadline) before it finishes the file.
-fn shut_down(procs: &mut [Proc]) {
+fn shut_down(procs: &mut [Proc]) -> Vec<String> {
+    let mut notes = Vec::new();
     let grace = net::CLOSE_WITHIN + Duration::from_secs(5);
     let recorder_grace = Duration::from_secs(60);
     for stage in [&[Role::Gcs][..], &[Role::Plant][..], &[Role::Recorder][..]] {
@@ -415,12 +417,35 @@ fn shut_down(procs: &mut [Proc]) {
             p.terminate();
         }
         for p in procs.iter_mut().filter(|p| in_stage(p)) {
-            p.wait_or_kill(if p.role == Role::Recorder {
+            let within = if p.role == Role::Recorder {
                 recorder_grace
             } else {
                 grace
-            });
+            };
+            if p.wait_or_kill(within) {
+                notes.push(format!(
+                    "{} did not stop within {} s of SIGTERM: killed",
+                    p.name,
+                    within.as_secs()
+                ));
+            }
         }
+    }
+    notes
+}
+
+/// Every child has ended, so every node left in the run's namespace is dead: a child that was
+/// killed after its grace (a loaded machine) or crashed never removed its iceoryx2 files. The
+/// run removes them rather than leave them to the next run's start. Returns a note if it had to.
+fn sweep_own_namespace(namespace: &link::Namespace) -> Option<String> {
+    match namespace.cleanup_dead_nodes() {
+        Ok(0) => None,
+        Ok(n) => Some(format!(
+            "{n} process(es) ended without removing their iceoryx2 node: removed by hil run"
+        )),
+        Err(e) => Some(format!(
+            "the run's iceoryx2 files could not be removed: {e}"
+        )),
     }
 }
 

@@ -1,0 +1,239 @@
+//! Neighbours that fell silent in the air.
+//!
+//! A UAV whose payload died is still there: its flight controller's offboard-loss failsafe
+//! ([`OFFBOARD_LOSS`]) brakes it to a hold and, a little later, lands it where it is. Fusion
+//! forgets an entry after the heartbeat max age, and the UAV would then be invisible to the
+//! avoidance while it hovers in the swarm's way. So an airborne neighbour within the avoidance's
+//! range that drops out of fusion is kept as a *lost* neighbour: from its last report and the
+//! failsafe, the avoidance gets where it must have stopped (a hazard that no longer moves, widened
+//! by what the report cannot tell), and how high it still is while it lands. It is dropped when
+//! it is heard again or when the failsafe must have put it on the ground.
+//!
+//! A UAV that is only out of radio contact (its payload alive, still flying) looks the same
+//! from outside; the hazard is then a place the others keep clear of for a while, which costs a
+//! detour and never a conflict.
+
+use std::collections::BTreeMap;
+
+use glam::{DVec2, DVec3};
+use proto::uav_to_plant::{OFFBOARD_LOSS, OffboardLoss};
+use proto::uav_to_uav::{Entry, UavMode};
+
+/// What the prediction needs to know of the fleet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FleetModel {
+    /// The neighbours' heartbeat period (s): the payload may have commanded up to one period
+    /// after the GPS time of its last report.
+    pub heartbeat_period_s: f64,
+    /// The acceleration the UAVs brake with (m/s²); infinite: they stop at once.
+    pub accel_mps2: f64,
+    /// Below this height a UAV is on the ground (m).
+    pub ground_height_m: f64,
+    /// The flight controllers' failsafe.
+    pub loss: OffboardLoss,
+}
+
+impl FleetModel {
+    /// The fleet with the standard failsafe.
+    pub fn new(heartbeat_period_s: f64, accel_mps2: f64, ground_height_m: f64) -> Self {
+        Self {
+            heartbeat_period_s,
+            accel_mps2,
+            ground_height_m,
+            loss: OFFBOARD_LOSS,
+        }
+    }
+}
+
+/// Where a lost neighbour is, as far as its last report and the failsafe tell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hazard {
+    /// Its id.
+    pub id: u32,
+    /// The centre of where it stopped, at the highest it can still be (m).
+    pub position: DVec3,
+    /// Its velocity: zero while it holds, the descent while it lands.
+    pub velocity: DVec3,
+    /// How far from `position` it may have stopped (m), to add to its radius.
+    pub spread_m: f64,
+}
+
+/// The last report of every neighbour heard, and the ones lost in the air.
+#[derive(Clone, Debug, Default)]
+pub struct LostNeighbours {
+    heard: BTreeMap<u32, Entry>,
+    lost: BTreeMap<u32, Entry>,
+}
+
+impl LostNeighbours {
+    /// Takes note of the neighbours fusion knows `now` (every mode: a UAV that landed on its pad
+    /// is not lost). One heard before and missing now is lost if its last report was airborne
+    /// and within `range_m` of `own` (3-D); one heard again is no longer lost.
+    pub fn update<'a>(&mut self, known: impl Iterator<Item = &'a Entry>, own: DVec3, range_m: f64) {
+        let mut now: BTreeMap<u32, Entry> = known.map(|e| (e.id, *e)).collect();
+        for (id, last) in std::mem::take(&mut self.heard) {
+            if now.contains_key(&id) {
+                continue;
+            }
+            let airborne = !matches!(last.mode, UavMode::Ground | UavMode::Landed);
+            let near = DVec3::from(last.position).distance(own) <= range_m;
+            if airborne && near {
+                self.lost.insert(id, last);
+            }
+        }
+        for id in now.keys() {
+            self.lost.remove(id);
+        }
+        self.heard = std::mem::take(&mut now);
+    }
+
+    /// The lost neighbours still in the air at `now_s`, where the failsafe put them; those
+    /// that must be on the ground by now are forgotten.
+    pub fn hazards(&mut self, now_s: f64, fleet: &FleetModel) -> Vec<Hazard> {
+        let mut out = Vec::new();
+        self.lost
+            .retain(|_, last| match predict(last, now_s, fleet) {
+                Some(h) => {
+                    out.push(h);
+                    true
+                }
+                None => false,
+            });
+        out
+    }
+
+    /// How many neighbours are lost now.
+    pub fn len(&self) -> usize {
+        self.lost.len()
+    }
+
+    /// True when no neighbour is lost.
+    pub fn is_empty(&self) -> bool {
+        self.lost.is_empty()
+    }
+}
+
+/// The failsafe's stop of a UAV last reported as `last`, seen at `now_s`; `None` once it must
+/// be on the ground.
+///
+/// Its last command was sent between the report's GPS time and one heartbeat period later;
+/// the plant flies it for `after_s` more, then brakes. So it stopped between
+/// `p + v·after_s` (the earliest, braking at once) and `p + v·(period + after_s)` plus the
+/// braking distance `|v|²/2a`: the hazard is the middle of that segment, its spread half the
+/// length. It lands from `after_s + hold_s` after its last command: the latest start is taken,
+/// so the height is the highest it can be.
+fn predict(last: &Entry, now_s: f64, fleet: &FleetModel) -> Option<Hazard> {
+    let loss = fleet.loss;
+    let p = DVec3::from(last.position);
+    let v = DVec2::new(last.velocity[0], last.velocity[1]);
+    let speed = v.length();
+    let (brake_m, brake_s) = if fleet.accel_mps2.is_finite() && fleet.accel_mps2 > 0.0 {
+        (
+            speed * speed / (2.0 * fleet.accel_mps2),
+            speed / fleet.accel_mps2,
+        )
+    } else {
+        (0.0, 0.0)
+    };
+    let heading = v.normalize_or_zero();
+    let period = fleet.heartbeat_period_s.max(0.0);
+    let nearest = v * loss.after_s;
+    let farthest = v * (period + loss.after_s) + heading * brake_m;
+    let centre = p.truncate() + (nearest + farthest) / 2.0;
+    let spread_m = (farthest - nearest).length() / 2.0;
+    let land_from_s = last.gps_time_s + period + loss.after_s + brake_s.max(0.0) + loss.hold_s;
+    let descended = (now_s - land_from_s).max(0.0) * loss.descent_mps;
+    let z = p.z - descended;
+    if z <= fleet.ground_height_m || !z.is_finite() || !centre.is_finite() {
+        return None;
+    }
+    let velocity = if descended > 0.0 {
+        DVec3::new(0.0, 0.0, -loss.descent_mps)
+    } else {
+        DVec3::ZERO
+    };
+    Some(Hazard {
+        id: last.id,
+        position: centre.extend(z),
+        velocity,
+        spread_m,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn entry(id: u32, position: [f64; 3], velocity: [f64; 3], gps_time_s: f64) -> Entry {
+        Entry {
+            id,
+            position,
+            velocity,
+            gps_time_s,
+            mode: UavMode::Mission,
+            valency: 1,
+            total_known: 2,
+            replacement_id: 0,
+            target_id: 0,
+            want_target_id: 0,
+            cost: 0.0,
+            status: 0,
+            priority: 2,
+        }
+    }
+
+    fn fleet() -> FleetModel {
+        FleetModel::new(1.0, 2.0, 0.2)
+    }
+
+    #[test]
+    fn a_neighbour_missing_from_fusion_in_the_air_is_lost_until_heard_again() {
+        let mut lost = LostNeighbours::default();
+        let a = entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
+        lost.update([a].iter(), DVec3::new(0.0, 0.0, 30.0), 75.0);
+        assert!(lost.is_empty());
+        lost.update([].iter(), DVec3::new(0.0, 0.0, 30.0), 75.0);
+        assert_eq!(lost.len(), 1);
+        lost.update([a].iter(), DVec3::new(0.0, 0.0, 30.0), 75.0);
+        assert!(lost.is_empty(), "heard again");
+    }
+
+    #[test]
+    fn a_neighbour_that_landed_or_was_far_is_not_lost() {
+        let own = DVec3::new(0.0, 0.0, 30.0);
+        let mut lost = LostNeighbours::default();
+        let mut landed = entry(7, [20.0, 0.0, 0.0], [0.0; 3], 10.0);
+        landed.mode = UavMode::Landed;
+        let far = entry(8, [500.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
+        lost.update([landed, far].iter(), own, 75.0);
+        lost.update([].iter(), own, 75.0);
+        assert!(lost.is_empty());
+    }
+
+    #[test]
+    fn the_hazard_is_where_the_failsafe_stopped_it_and_ends_on_the_ground() {
+        let mut lost = LostNeighbours::default();
+        let own = DVec3::new(0.0, 0.0, 30.0);
+        lost.update(
+            [entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0)].iter(),
+            own,
+            75.0,
+        );
+        lost.update([].iter(), own, 75.0);
+        let f = fleet();
+        // Stopped between 20 + 5·1 = 25 and 20 + 5·2 + 25/4 = 36.25 m.
+        let h = lost.hazards(14.0, &f);
+        assert_eq!(h.len(), 1);
+        assert!((h[0].position.x - 30.625).abs() < 1e-9, "{h:?}");
+        assert!((h[0].spread_m - 5.625).abs() < 1e-9, "{h:?}");
+        assert_eq!(h[0].position.z, 30.0);
+        assert_eq!(h[0].velocity, DVec3::ZERO);
+        // Landing from 10 + 1 + 1 + 2.5 + 5 = 19.5 s at 1 m/s: 10 m lower at 29.5 s.
+        let h = lost.hazards(29.5, &f);
+        assert!((h[0].position.z - 20.0).abs() < 1e-9, "{h:?}");
+        assert_eq!(h[0].velocity, DVec3::new(0.0, 0.0, -1.0));
+        // On the ground after 29.8 s of descent: forgotten.
+        assert!(lost.hazards(49.4, &f).is_empty());
+        assert!(lost.is_empty());
+    }
+}

@@ -1,0 +1,70 @@
+//! Two payloads crash (SIGKILL) in the middle of the crossing patrol's first crossing, where
+//! the others are about to pass them: their flight controllers' offboard-loss failsafe holds
+//! the two UAVs, then lands them where they are, and the others — who no longer hear them —
+//! keep clear of them while they are in the air: no violation among the rest, and none
+//! between a survivor and a dead UAV.
+
+mod common;
+
+use nix::sys::signal::{Signal, kill};
+use nix::unistd::Pid;
+
+/// Two of the UAVs of the first crossing (`hil sim` of the patrol: 107 and 25600 pass at
+/// 17.3 m at 105 s, 103 and 111 at 18.5 m at 105 s).
+const VICTIMS: [u32; 2] = [107, 103];
+/// Sim time of the kill: some ten seconds before those passes.
+const KILL_AT_S: f64 = 93.0;
+
+#[test]
+fn two_dead_payloads_are_landed_by_the_failsafe_and_the_others_keep_clear() {
+    let scenario = scenario::builtin(scenario::DEFAULT_SCENARIO).expect("default scenario");
+    let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
+    let safe = scenario.params.safe_distance_m;
+    let out = common::out_dir("two-sigkill");
+    let (r, killed_at) = common::run_hil_acting_on_mission(
+        &common::run_args(None, &out, &[]),
+        &out,
+        &ids,
+        KILL_AT_S,
+        |p| {
+            for id in VICTIMS {
+                let pid = common::pid_of(p, &format!("payload-{id}"));
+                kill(Pid::from_raw(pid), Signal::SIGKILL).expect("SIGKILL a payload");
+            }
+        },
+    );
+    let t_kill = killed_at.expect("the swarm was never on mission: nothing killed");
+    common::assert_run_left_nothing(&out);
+    assert!(!r.status.success(), "hil run exited 0:\n{}", r.stdout);
+    let s = common::summary(&out);
+    let violations = s["violations"].as_array().expect("violations");
+    assert!(
+        violations.is_empty(),
+        "separation violations after the kill at {t_kill:.1} s: {:#}",
+        s["violations"]
+    );
+    let min = s["min_separation_m"]["horizontal"]
+        .as_f64()
+        .expect("a minimum separation");
+    assert!(min >= safe, "minimum separation {min} m");
+    for e in s["uavs"].as_array().expect("uavs") {
+        let victim = VICTIMS.iter().any(|&v| e["id"] == v);
+        assert_eq!(e["completed"], !victim, "{e}");
+    }
+    // The failsafe landed both where they were (the plant's truth ends on the ground).
+    let messages = common::recording(&out);
+    for id in VICTIMS {
+        let topic = record::topics::plant_truth(id);
+        let last = messages
+            .iter()
+            .rfind(|m| m.topic == topic)
+            .unwrap_or_else(|| panic!("no truth of UAV {id}"));
+        let truth: proto::plant_to_recorder::TruthSample = last.json().expect("truth JSON");
+        assert!(
+            truth.position[2] <= 0.2,
+            "UAV {id} is still at {:.1} m at the end",
+            truth.position[2]
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
