@@ -1,5 +1,7 @@
 //! The scenario's plant and network settings as the world models take them.
 
+use std::collections::BTreeMap;
+
 use anyhow::{Context, Result};
 use glam::DVec2;
 use scenario::Scenario;
@@ -60,6 +62,8 @@ pub fn air_config(scenario: &Scenario, seed: u64) -> world::AirConfig {
                 loss: 0.0,
                 extra_latency_ms: *extra_ms,
             }),
+            // Not the air's: the drivers stop the payload (see `payload_crashes`).
+            scenario::Fault::PayloadCrash { .. } => {}
         }
     }
     world::AirConfig {
@@ -134,8 +138,16 @@ pub fn judge_config(scenario: &Scenario) -> judge::JudgeConfig {
                 to_s: *to_s,
                 what: format!("[[fault]] {extra_ms} ms extra latency, {from_s}–{to_s} s"),
             },
+            // Everything the UAV does not do after its payload died is the crash's doing.
+            scenario::Fault::PayloadCrash { uav, at_s } => judge::ScriptedFault {
+                uav: Some(*uav),
+                from_s: *at_s,
+                to_s: f64::INFINITY,
+                what: format!("[[fault]] payload crash of UAV {uav} at {at_s} s"),
+            },
         })
         .collect();
+    c.payload_crashes = payload_crashes(scenario).into_iter().collect();
     c
 }
 
@@ -176,4 +188,16 @@ pub fn gcs_silence(p: scenario::GcsSilencePolicy) -> payload::GcsSilencePolicy {
         scenario::GcsSilencePolicy::Hold => payload::GcsSilencePolicy::Hold,
         scenario::GcsSilencePolicy::Recover => payload::GcsSilencePolicy::Recover,
     }
+}
+
+/// The scenario's scripted payload crashes: UAV id → sim time of the crash.
+pub fn payload_crashes(scenario: &Scenario) -> BTreeMap<u32, f64> {
+    let mut out = BTreeMap::new();
+    for f in &scenario.faults {
+        if let scenario::Fault::PayloadCrash { uav, at_s } = f {
+            let first = out.entry(*uav).or_insert(*at_s);
+            *first = first.min(*at_s);
+        }
+    }
+    out
 }

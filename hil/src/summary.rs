@@ -83,18 +83,26 @@ impl Summary {
         let j = &self.judgement;
         let mut out = String::new();
         let landed = j.uavs.iter().filter(|u| u.landed).count();
+        let crashed = j
+            .uavs
+            .iter()
+            .filter(|u| u.reason_class.as_deref() == Some(judge::PAYLOAD_CRASHED))
+            .count();
+        let mission = match (j.all_completed, crashed) {
+            (true, _) => "mission completed".to_string(),
+            (false, 0) => "mission NOT completed".to_string(),
+            (false, n) if j.uavs.iter().all(|u| !u.fails_the_run()) => {
+                format!("mission completed by all but the {n} whose payload crashed as scripted")
+            }
+            (false, n) => format!("mission NOT completed ({n} payloads crashed as scripted)"),
+        };
         out += &format!(
-            "{}: {} after {:.1} s sim time — {}/{} landed, mission {}\n",
+            "{}: {} after {:.1} s sim time — {}/{} landed, {mission}\n",
             self.scenario,
             j.verdict,
             self.duration_s,
             landed,
             j.uavs.len(),
-            if j.all_completed {
-                "completed"
-            } else {
-                "NOT completed"
-            },
         );
         match &j.min_separation_m {
             Some(m) => {

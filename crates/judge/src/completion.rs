@@ -40,8 +40,30 @@ pub struct UavVerdict {
     /// Why it did not finish (`None` when it did).
     pub reason: Option<String>,
     /// The reason's class, for counting: `never_heard`, `lost`, `failsafe`, `landed_off_pad`,
-    /// `flew_away`, `stalled` or `still_flying`.
+    /// `flew_away`, `stalled`, `still_flying` or [`PAYLOAD_CRASHED`].
     pub reason_class: Option<String>,
+}
+
+/// The reason class of a UAV whose payload crashed as the scenario scripted: the one reason
+/// for not finishing that does not fail the run.
+pub const PAYLOAD_CRASHED: &str = "payload_crashed";
+
+impl UavVerdict {
+    /// Excuses a UAV whose payload crashed at `at_s` on purpose, if it did not finish.
+    pub fn excuse_crash(&mut self, at_s: f64) {
+        if self.completed {
+            return;
+        }
+        self.reason = Some(format!(
+            "its payload crashed at t = {at_s:.1} s, as the scenario scripted"
+        ));
+        self.reason_class = Some(PAYLOAD_CRASHED.to_string());
+    }
+
+    /// True when it did not finish for a reason that fails the run.
+    pub fn fails_the_run(&self) -> bool {
+        !self.completed && self.reason_class.as_deref() != Some(PAYLOAD_CRASHED)
+    }
 }
 
 /// One UAV followed through the run.

@@ -65,6 +65,9 @@ pub struct JudgeConfig {
     pub scripted: Vec<ScriptedFault>,
     /// How long after a scripted fault ends the events it caused may last (sim s).
     pub scripted_slack_s: f64,
+    /// UAVs whose payload crashes on purpose, with the time (sim s): they are not required to
+    /// finish (the others are, and every pair still counts).
+    pub payload_crashes: Vec<(u32, f64)>,
 }
 
 impl JudgeConfig {
@@ -86,6 +89,7 @@ impl JudgeConfig {
             storm_min_s: 3,
             scripted: Vec::new(),
             scripted_slack_s: 10.0,
+            payload_crashes: Vec::new(),
         }
     }
 }

@@ -43,7 +43,7 @@ use proto::uav_to_gcs::UavStatus;
 use proto::uav_to_uav::Heartbeat;
 use serde::{Deserialize, Serialize};
 
-pub use completion::{UavProgress, UavVerdict};
+pub use completion::{PAYLOAD_CRASHED, UavProgress, UavVerdict};
 pub use config::{JudgeConfig, ScriptedFault, UavPlan};
 pub use events::{Event, EventKind, EventLog};
 pub use geometry::signed_distance;
@@ -249,7 +249,15 @@ impl Judge {
         let uavs: Vec<UavVerdict> = self
             .uavs
             .iter()
-            .map(|(&id, u)| u.verdict(end_s, silent_for_good(id), &config))
+            .map(|(&id, u)| {
+                let mut v = u.verdict(end_s, silent_for_good(id), &config);
+                if let Some(&(_, at_s)) = config.payload_crashes.iter().find(|(c, _)| *c == id)
+                    && at_s <= end_s
+                {
+                    v.excuse_crash(at_s);
+                }
+                v
+            })
             .collect();
         let violations = self.pairs.encounters();
         let obstacle_violations = self.obstacles.encounters();
@@ -280,7 +288,7 @@ impl Judge {
                 o.t_end_s
             ));
         }
-        for u in uavs.iter().filter(|u| !u.completed) {
+        for u in uavs.iter().filter(|u| u.fails_the_run()) {
             let why = u.reason.as_deref().unwrap_or("did not finish");
             failures.push(format!("UAV {} did not finish its mission: {why}", u.id));
         }

@@ -109,6 +109,7 @@ pub(crate) enum FaultKind {
     Outage,
     Loss,
     Latency,
+    PayloadCrash,
 }
 
 /// One `[[fault]]`.
@@ -119,7 +120,8 @@ pub(crate) struct FileFault {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub uav: Option<u32>,
     pub from_s: f64,
-    pub to_s: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to_s: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub loss: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -183,7 +185,7 @@ impl From<&Fault> for FileFault {
             kind,
             uav: None,
             from_s,
-            to_s,
+            to_s: Some(to_s),
             loss: None,
             extra_ms: None,
         };
@@ -203,6 +205,11 @@ impl From<&Fault> for FileFault {
             } => FileFault {
                 extra_ms: Some(extra_ms),
                 ..blank(FaultKind::Latency, from_s, to_s)
+            },
+            Fault::PayloadCrash { uav, at_s } => FileFault {
+                uav: Some(uav),
+                to_s: None,
+                ..blank(FaultKind::PayloadCrash, at_s, at_s)
             },
         }
     }

@@ -246,7 +246,7 @@ pub enum Obstacle {
     },
 }
 
-/// A scheduled fault, active for `from_s <= t < to_s`.
+/// A scheduled fault: a window active for `from_s <= t < to_s`, or a crash at `at_s`.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Fault {
     /// The UAV's radio is silent: it sends and receives nothing.
@@ -275,6 +275,16 @@ pub enum Fault {
         to_s: f64,
         /// Added one-way latency, milliseconds.
         extra_ms: f64,
+    },
+    /// The UAV's payload process dies for good (`hil run` SIGKILLs it, `hil sim` stops its
+    /// core): no more commands, heartbeats or status. The flight controller's offboard-loss
+    /// failsafe holds the UAV, then lands it where it is. The judge does not require that UAV
+    /// to finish; the others must, and must keep clear of it.
+    PayloadCrash {
+        /// The UAV.
+        uav: u32,
+        /// When, sim seconds (`from_s` in the file; a crash has no `to_s`).
+        at_s: f64,
     },
 }
 

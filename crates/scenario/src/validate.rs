@@ -448,22 +448,30 @@ fn fault(
     at: &FieldPath,
 ) -> Option<Fault> {
     let before = c.issues.len();
-    let (from_ok, to_ok) = (
-        c.finite(&at.key("from_s"), f.from_s),
-        c.finite(&at.key("to_s"), f.to_s),
-    );
+    let from_ok = c.finite(&at.key("from_s"), f.from_s);
     if from_ok && f.from_s < 0.0 {
         c.fail(&at.key("from_s"), format!("must be >= 0, got {}", f.from_s));
     }
-    if from_ok && to_ok && f.from_s >= f.to_s {
-        c.fail(
-            &at.key("to_s"),
-            format!(
-                "the window ends ({} s) before it starts ({} s)",
-                f.to_s, f.from_s
-            ),
-        );
-    }
+    // Every kind but a crash is a window: it needs an end after its start.
+    let to_s = if f.kind == FaultKind::PayloadCrash {
+        c.unused(at, "to_s", "a payload crash (it does not end)", &f.to_s);
+        f.from_s
+    } else {
+        let to_s = c
+            .needs(at, "to_s", "a fault window", f.to_s)
+            .unwrap_or(f64::NAN);
+        let to_ok = f.to_s.is_some() && c.finite(&at.key("to_s"), to_s);
+        if from_ok && to_ok && f.from_s >= to_s {
+            c.fail(
+                &at.key("to_s"),
+                format!(
+                    "the window ends ({to_s} s) before it starts ({} s)",
+                    f.from_s
+                ),
+            );
+        }
+        to_s
+    };
     if from_ok && duration_s.is_finite() && duration_s > 0.0 && f.from_s >= duration_s {
         c.fail(
             &at.key("from_s"),
@@ -483,7 +491,7 @@ fn fault(
             uav.map(|uav| Fault::Outage {
                 uav,
                 from_s: f.from_s,
-                to_s: f.to_s,
+                to_s,
             })
         }
         FaultKind::Loss => {
@@ -500,7 +508,7 @@ fn fault(
             }
             loss.map(|loss| Fault::Loss {
                 from_s: f.from_s,
-                to_s: f.to_s,
+                to_s,
                 loss,
             })
         }
@@ -518,8 +526,22 @@ fn fault(
             }
             extra.map(|extra_ms| Fault::Latency {
                 from_s: f.from_s,
-                to_s: f.to_s,
+                to_s,
                 extra_ms,
+            })
+        }
+        FaultKind::PayloadCrash => {
+            c.unused(at, "loss", "a payload crash", &f.loss);
+            c.unused(at, "extra_ms", "a payload crash", &f.extra_ms);
+            let uav = c.needs(at, "uav", "kind = \"payload_crash\"", f.uav);
+            if let Some(id) = uav
+                && !ids.contains_key(&id)
+            {
+                c.fail(&at.key("uav"), format!("no [[uav]] has id {id}"));
+            }
+            uav.map(|uav| Fault::PayloadCrash {
+                uav,
+                at_s: f.from_s,
             })
         }
     };

@@ -588,3 +588,29 @@ fn gusts_are_read_checked_and_written_back() {
         ErrorKind::Semantic,
     );
 }
+
+#[test]
+fn a_payload_crash_has_a_time_and_no_end_and_a_window_needs_its_end() {
+    let crash = BASE.replace("kind = \"outage\"", "kind = \"payload_crash\"");
+    one(
+        &crash,
+        value_at(&crash, "to_s = 12.0", 0),
+        "fault[0].to_s",
+        "`to_s` is not used by a payload crash (it does not end)",
+        ErrorKind::Semantic,
+    );
+    let crash = crash.replace("to_s = 12.0\n", "");
+    let s = parse("crossing.toml", &crash).expect("a crash without to_s is valid");
+    assert_eq!(
+        s.faults,
+        [scenario::Fault::PayloadCrash { uav: 2, at_s: 10.0 }]
+    );
+    let open = BASE.replace("to_s = 12.0\n", "");
+    one(
+        &open,
+        at(&open, "[[fault]]", 0),
+        "fault[0]",
+        "missing `to_s`, required for a fault window",
+        ErrorKind::Semantic,
+    );
+}

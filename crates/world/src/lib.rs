@@ -55,4 +55,4 @@ pub use delay_queue::DelayQueue;
 pub use error::{AddUavError, AirConfigError, CommandError, PlantConfigError};
 pub use plant::{Plant, PlantConfig, UavState};
 pub use topology::Topology;
-pub use world::{World, WorldError};
+pub use world::{Failsafe, World, WorldError};

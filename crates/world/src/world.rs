@@ -21,6 +21,16 @@ use crate::air::{Air, AirConfig, Fate};
 use crate::delay_queue::DelayQueue;
 use crate::error::{AddUavError, AirConfigError, CommandError, PlantConfigError};
 use crate::plant::{Plant, PlantConfig, UavState};
+use proto::uav_to_plant::OFFBOARD_LOSS;
+
+/// A stage of the offboard-loss failsafe (see [`World::offboard_loss`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Failsafe {
+    /// Braking to a hold where it is.
+    Hold,
+    /// Descending to the ground where it is.
+    Land,
+}
 
 /// Why a [`World`] could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -126,17 +136,26 @@ impl<B: Clone> World<B> {
         Ok(())
     }
 
-    /// Makes UAV `id` hold (zero velocity) from now on, pending commands forgotten: the plant's
-    /// answer to a payload that fell silent.
-    pub fn hold(&mut self, id: u32) {
-        self.override_command(id, [0.0; 3]);
-    }
-
-    /// Makes UAV `id` fly `velocity` from now on, pending commands forgotten: the flight
-    /// controller's own setpoint (a failsafe), until the payload commands again.
-    pub fn override_command(&mut self, id: u32, velocity: [f64; 3]) {
+    /// The flight controller's offboard-loss failsafe ([`OFFBOARD_LOSS`]) for UAV `id`, whose
+    /// payload's last command is `silent_s` old: from `after_s` a hold, from `after_s + hold_s`
+    /// a descent to the ground, pending commands forgotten. Each stage is set once, when it
+    /// starts (the stage is returned then); a new command of the payload takes over again.
+    pub fn offboard_loss(&mut self, id: u32, silent_s: f64) -> Option<Failsafe> {
+        let loss = OFFBOARD_LOSS;
+        let (stage, setpoint) = if silent_s > loss.after_s + loss.hold_s {
+            (Failsafe::Land, [0.0, 0.0, -loss.descent_mps])
+        } else if silent_s > loss.after_s {
+            (Failsafe::Hold, [0.0; 3])
+        } else {
+            return None;
+        };
+        let in_effect = self.pending.get(&id).copied().or(self.plant.command(id))?;
+        if in_effect == setpoint {
+            return None;
+        }
         self.pending.remove(&id);
-        self.plant.set_command(id, velocity).ok();
+        self.plant.set_command(id, setpoint).ok()?;
+        Some(stage)
     }
 
     /// Commands that missed the step they were meant for.
@@ -215,19 +234,48 @@ mod tests {
     }
 
     #[test]
-    fn late_commands_are_counted_and_hold_forgets_pending() {
+    fn late_commands_are_counted_and_the_failsafe_forgets_pending() {
         let mut w = world();
         for _ in 0..10 {
             w.step();
         }
         w.submit_command(1, [1.0, 0.0, 0.0], 0.9).unwrap();
         assert_eq!(w.late_commands(), 1);
-        w.hold(1);
+        assert_eq!(w.offboard_loss(1, 1.5), Some(Failsafe::Hold));
         w.step();
         w.step();
         assert_eq!(w.command(1), Some([0.0; 3]));
         assert!(w.submit_command(9, [0.0; 3], 1.0).is_err());
         assert!(w.submit_command(1, [f64::NAN, 0.0, 0.0], 1.0).is_err());
+    }
+
+    #[test]
+    fn a_silent_payloads_uav_holds_then_lands_until_commanded_again() {
+        let mut w = world();
+        w.submit_command(1, [5.0, 0.0, 2.0], 0.0).unwrap();
+        w.step();
+        let loss = OFFBOARD_LOSS;
+        assert_eq!(
+            w.offboard_loss(1, loss.after_s),
+            None,
+            "not silent long enough"
+        );
+        assert_eq!(w.command(1), Some([5.0, 0.0, 2.0]));
+        assert_eq!(w.offboard_loss(1, loss.after_s + 0.1), Some(Failsafe::Hold));
+        assert_eq!(w.command(1), Some([0.0; 3]));
+        assert_eq!(w.offboard_loss(1, loss.after_s + 0.2), None, "set once");
+        let landing = loss.after_s + loss.hold_s + 0.1;
+        assert_eq!(w.offboard_loss(1, landing), Some(Failsafe::Land));
+        assert_eq!(w.command(1), Some([0.0, 0.0, -loss.descent_mps]));
+        assert_eq!(w.offboard_loss(1, landing + 1.0), None);
+        w.submit_command(1, [1.0, 0.0, 0.0], w.t_s()).unwrap();
+        w.step();
+        assert_eq!(
+            w.command(1),
+            Some([1.0, 0.0, 0.0]),
+            "the payload takes over"
+        );
+        assert_eq!(w.offboard_loss(9, landing), None, "no such UAV");
     }
 
     #[test]

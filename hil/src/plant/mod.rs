@@ -304,38 +304,27 @@ fn drain_commands(
     }
 }
 
-/// The failsafe of a UAV whose last command is `silent_s` old: from `after_s` a hold, from
-/// `after_s + hold_s` a descent to the ground (each set once, when it starts).
+/// The failsafe of a UAV whose last command is `silent_s` old (the world's, as in `hil sim`).
 fn apply_offboard_loss(
     world: &mut world::World<Vec<u8>>,
     counters: &mut PlantCounters,
     id: u32,
     silent_s: f64,
 ) {
-    let loss = proto::uav_to_plant::OFFBOARD_LOSS;
-    let descend = [0.0, 0.0, -loss.descent_mps];
-    let (setpoint, what) = if silent_s > loss.after_s + loss.hold_s {
-        (descend, "landing")
-    } else if silent_s > loss.after_s {
-        ([0.0; 3], "holding")
-    } else {
+    let Some(stage) = world.offboard_loss(id, silent_s) else {
         return;
     };
-    if world.command(id) == Some(setpoint) {
-        return;
-    }
     tracing::warn!(
         id,
         t_s = world.t_s(),
         silent_s,
-        "no velocity command: {what}"
+        ?stage,
+        "no velocity command: failsafe"
     );
-    if setpoint == descend {
-        counters.offboard_landings += 1;
-    } else {
-        counters.command_losses += 1;
+    match stage {
+        world::Failsafe::Hold => counters.command_losses += 1,
+        world::Failsafe::Land => counters.offboard_landings += 1,
     }
-    world.override_command(id, setpoint);
 }
 
 /// Waits (at most [`pacing::PATIENCE`]) until no paced payload is behind the plant's time, and

@@ -467,6 +467,11 @@ fn fault_in(f: &scenario::Fault, a: u32, b: u32, from_s: f64, to_s: f64) -> Opti
         } if overlaps(*f0, *f1) => Some(format!(
             "latency +{extra_ms} ms on every link {f0:.1}–{f1:.1} s"
         )),
+        scenario::Fault::PayloadCrash { uav, at_s }
+            if (*uav == a || *uav == b) && *at_s <= to_s =>
+        {
+            Some(format!("the payload of UAV {uav} crashed at {at_s:.1} s"))
+        }
         _ => None,
     }
 }

@@ -99,6 +99,13 @@ impl Proc {
         }
     }
 
+    /// Kills it at once (SIGKILL), as a crash would.
+    pub fn kill(&mut self) {
+        if self.exit.is_none() {
+            let _ = self.child.kill();
+        }
+    }
+
     /// Asks it to stop (SIGTERM).
     pub fn terminate(&mut self) {
         self.stopping = true;

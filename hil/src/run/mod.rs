@@ -3,6 +3,7 @@
 //! GCS is done or the scenario's time runs out, then the verdict from the recording.
 
 mod children;
+mod crashes;
 mod link_notes;
 mod progress;
 mod verdict;
@@ -232,9 +233,14 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
         .context("the run's wall-time budget")?
         + Duration::from_secs(30);
     let mut gcs_restarts = 0;
+    let mut crashes = crashes::ScriptedCrashes::new(&scenario);
     loop {
         std::thread::sleep(Duration::from_millis(200));
         progress.update();
+        for note in crashes.carry_out(progress.t_s(), &mut procs) {
+            progress.println(&note);
+            notes.push(note);
+        }
         let mut fatal = false;
         let mut gcs_done = false;
         let mut restart_gcs = false;

@@ -76,6 +76,9 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
     let mut sink = JudgeSink::new(judge, sink);
     let mut counts: BTreeMap<String, TopicCount> = BTreeMap::new();
     let loss = scenario.network.loss;
+    let crashes = crate::models::payload_crashes(scenario);
+    let crashed = |id: u32, t: f64| crashes.get(&id).is_some_and(|&at| t >= at);
+    let mut last_command_s: BTreeMap<u32, f64> = BTreeMap::new();
 
     loop {
         let t = world.t_s();
@@ -90,6 +93,9 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
 
         // 1. Datagrams due now: the air's copies, then the GCS link.
         for (to, bytes) in world.take_due() {
+            if crashed(to, t) {
+                continue;
+            }
             if let Some(node) = nodes.get_mut(&to) {
                 node.receive(t, now_us, &bytes, &mut sink, &mut counts);
             }
@@ -97,6 +103,9 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
         while let Some((_, item)) = gcs_link.pop_due(t) {
             match item {
                 GcsLink::Command { to, bytes } => {
+                    if crashed(to, t) {
+                        continue;
+                    }
                     if let Some(node) = nodes.get_mut(&to) {
                         node.receive(t, now_us, &bytes, &mut sink, &mut counts);
                     }
@@ -147,11 +156,21 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
             };
             sink.record(t, Recorded::Truth { id, sample: &truth });
             counts.entry("state".into()).or_default().sent += 1;
+            if crashed(id, t) {
+                // A dead payload: the flight controller's failsafe flies the UAV, as in the
+                // plant process.
+                let silent_s = t - last_command_s.get(&id).copied().unwrap_or(0.0);
+                if let Some(stage) = world.offboard_loss(id, silent_s) {
+                    tracing::info!(id, t_s = t, ?stage, "payload crashed: failsafe");
+                }
+                continue;
+            }
             let routed = node.step(t, now_us, sample, &mut sink, &mut counts);
             for r in routed {
                 match r {
                     Routed::Command(v) => {
                         world.submit_command(id, v, t).ok();
+                        last_command_s.insert(id, t);
                     }
                     Routed::Heartbeat(bytes) => {
                         let fates = world.route(id, &bytes, &|_| true);
@@ -210,10 +229,13 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
         }
 
         let done = timeline.phase() == gcs::Phase::Done
-            || (!gcs::recovers(scenario) && nodes.values().all(Node::mission_done));
+            || (!gcs::recovers(scenario)
+                && nodes
+                    .iter()
+                    .all(|(&id, n)| crashed(id, t) || n.mission_done()));
         if done || t >= scenario.duration_s {
             // Each payload's state as it is at the end, in the recording too.
-            for node in nodes.values_mut() {
+            for (_, node) in nodes.iter_mut().filter(|(id, _)| !crashed(**id, t)) {
                 node.report_status(t, now_us, &mut sink);
                 counts.entry("status".into()).or_default().sent += 1;
             }
