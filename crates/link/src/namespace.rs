@@ -129,6 +129,25 @@ impl Namespace {
         out
     }
 
+    /// Takes every permission but the owner's from this namespace's files that have more.
+    /// iceoryx2 creates its per-prefix node counter (`*.global_mgmt`) readable and writable by
+    /// everyone, so that any user's process can count nodes; a run's processes are all one
+    /// user's, and another user's process must not be able to write into a run's files.
+    pub(crate) fn make_private(&self) {
+        use std::os::unix::fs::PermissionsExt;
+        for path in self.resource_files() {
+            let Ok(meta) = std::fs::metadata(&path) else {
+                continue;
+            };
+            let mode = meta.permissions().mode();
+            if mode & 0o077 != 0 {
+                // Not ours (another user's file of the same name) fails: nothing to do then.
+                let _ =
+                    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(mode & 0o700));
+            }
+        }
+    }
+
     /// Removes the resources of dead nodes of this namespace (processes that crashed or were
     /// killed) and, when no node of it is left, every remaining file of the namespace. Returns the
     /// number of dead nodes cleaned up.

@@ -258,6 +258,7 @@ pub(crate) fn node(ns: &Namespace, role: &str) -> Result<Node<Svc>, OpenError> {
             service: String::new(),
             reason: format!("{e:?}"),
         })
+        .inspect(|_| ns.make_private())
 }
 
 type Services<T> = (

@@ -115,3 +115,21 @@ fn payload_opened_from_a_spec_string_works() {
     plant.publish_state(&sample(1)).unwrap();
     assert_eq!(payload.wait_state(WATCHDOG).unwrap(), Some(sample(1)));
 }
+
+#[test]
+fn the_namespace_files_are_private_to_the_user() {
+    use std::os::unix::fs::PermissionsExt;
+    let ns = Namespace::unique();
+    let _plant = ShmPlantEndpoint::create(&ns, 7).unwrap();
+    let _payload = ShmPayloadLink::open(&ns, 7).unwrap();
+    let files = ns.resource_files();
+    assert!(!files.is_empty());
+    let open: Vec<_> = files
+        .iter()
+        .filter_map(|f| {
+            let mode = std::fs::metadata(f).ok()?.permissions().mode() & 0o777;
+            (mode & 0o077 != 0).then(|| format!("{} {mode:o}", f.display()))
+        })
+        .collect();
+    assert!(open.is_empty(), "files others may open: {open:#?}");
+}
