@@ -488,3 +488,33 @@ fn bad_ports_and_durations_are_refused_with_a_message() {
     assert!(t.contains("duration_s"), "{t}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_swarm_too_large_for_the_open_file_limit_is_refused_before_anything_starts() {
+    let b = common::bins();
+    let dir = common::out_dir("too-large");
+    let out = dir.display().to_string();
+    let hil = b.hil.display().to_string();
+    // The crossing patrol's plant needs about 16 + 8 x 24 = 208 descriptors.
+    let t = assert_clean_failure(
+        &run(
+            Path::new("/bin/sh"),
+            &[
+                "-c",
+                "ulimit -n 100 && exec \"$0\" run --out \"$1\"",
+                &hil,
+                &out,
+            ],
+        ),
+        "hil run under ulimit -n 100",
+    );
+    assert!(
+        t.contains("208 open files") && t.contains("the limit is 100 (`ulimit -n`)"),
+        "{t}"
+    );
+    assert!(
+        !dir.join("processes.json").exists(),
+        "processes were started"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -4,6 +4,7 @@
 
 mod children;
 mod crashes;
+mod limits;
 mod link_notes;
 mod progress;
 mod verdict;
@@ -58,6 +59,14 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
         .unwrap_or_else(|| scenario::DEFAULT_SCENARIO.to_string());
     let scenario = crate::load_scenario(&name)?;
     net::check_speed(args.speed).map_err(anyhow::Error::msg)?;
+    let uavs = scenario.uavs.len() as u64;
+    let local = scenario
+        .uavs
+        .iter()
+        .filter(|u| !args.external_uavs.contains(&u.id))
+        .count() as u64;
+    limits::check(uavs, local, &limits::Machine::here()?)
+        .with_context(|| format!("{name} cannot run on this machine"))?;
     let stop = crate::stop_flag()?;
     let out = &args.out;
     let logs = out.join("logs");
