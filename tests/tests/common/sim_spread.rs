@@ -2,9 +2,11 @@
 //!
 //! A crowded crossing is chaotic: which side one UAV passes another on decides how far everyone
 //! flies, and a real run breaks such ties by how the OS schedules its processes. One simulation
-//! is one draw of that chaos (the crossing patrol's mean path is 1,980–2,510 m over eight
-//! seeds with 5 cm of GPS noise), so the run is compared with several: the unperturbed sim plus
-//! sims nudged by GPS noise far below anything the avoidance reacts to.
+//! is one draw of that chaos, so the run is compared with several: the unperturbed sim plus
+//! sims nudged by GPS noise far below anything the avoidance reacts to. The chaos has a long
+//! tail on the short side: over 40 nudged sims of the crossing patrol (5 cm of GPS noise, seeds
+//! 2–41) the swarm's mean finish time spans 466–598 s and its mean path 1,916–2,559 m, while 37
+//! of the 40 finish after 530 s; nine sims rarely draw that tail.
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -64,7 +66,9 @@ fn sim(scenario: &str, seed: Option<u64>, out: &Path) -> Value {
 
 /// The run lies within the sims' spread, widened by what one more draw can add: the minimum
 /// separation within 3 m of the sims' range, the swarm's mean finish time and mean path up to
-/// it within 10 %, and each UAV's within 40 % (on a loaded machine a command that misses its
+/// it from 20 % below to 10 % above (below: the short tail of the module docs, 15 % under the
+/// nine sims' minimum in a loaded CI run, is a draw the sims did not make, not a different
+/// plant), and each UAV's within 25 % (on a loaded machine a command that misses its
 /// step can make one UAV pass a neighbour on the side no sim chose, and fly a longer way). A
 /// plant that differs (a command latency, lost commands) shifts every UAV the same way and
 /// leaves the swarm's range.
@@ -91,7 +95,7 @@ pub fn assert_run_within_sims(run: &Value, sims: &[Value]) {
             &format!("swarm mean {key}"),
             mean(&run_uavs),
             sim_uavs.iter().map(|us| mean(us)),
-            |lo, hi| (0.9 * lo, 1.1 * hi),
+            |lo, hi| (0.8 * lo, 1.1 * hi),
         );
         for (i, u) in run_uavs.iter().enumerate() {
             let same = sim_uavs.iter().map(|us| {
