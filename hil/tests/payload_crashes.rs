@@ -1,7 +1,7 @@
-//! Payload crashes in the crossing patrol under `hil sim`: two payloads die at once just before
-//! one of the patrol's close passes (the passes of a run without crashes), so their partners in
-//! those passes meet a UAV that no longer answers. The flight controllers hold, then land the
-//! two; the others keep the safe distance from everyone and finish, so the run passes.
+//! Payload crashes in the crossing patrol under `hil sim`: one or two payloads die just before
+//! or during one of the patrol's close passes (the passes of a run without crashes), so their
+//! partners in those passes meet a UAV that no longer answers. The flight controllers hold, then
+//! land the victims; the others keep the safe distance from everyone and finish, so the run passes.
 
 use hil::sim::{SimOptions, simulate};
 use hil::sink::NullSink;
@@ -9,13 +9,22 @@ use scenario::Fault;
 
 /// (victims, crash time): each victim is a member of a pass closer than 20 m some 5–15 s later
 /// in the patrol without crashes (107–25600 and 103–111 at 105 s, 102–112 at 102 s, 107–110 at
-/// 275 s, 102–110 at 250 s, 103–25600 at 347 s, 102–111 at 410 s).
-const CASES: &[([u32; 2], f64)] = &[
-    ([107, 103], 93.0),
-    ([25600, 112], 92.0),
-    ([110, 102], 240.0),
-    ([103, 102], 337.0),
-    ([25600, 111], 398.0),
+/// 275 s, 102–110 at 250 s, 103–25600 at 347 s, 102–111 at 410 s). The single crashes are those
+/// of a scan (each UAV, every 15 s from 60 s to 420 s) that came too close before dead UAVs were
+/// avoided while their heartbeat was overdue and however far they were when they fell silent:
+/// 107 at 90 s (103 came to 13.0 m while fusion still flew it on), 103 at 105 s (111, 14.0 m),
+/// 107 at 105 s (25600, 12.5 m) and 112 at 255 s (103 flew into it at 12.5 m 15 s later: it had
+/// fallen silent 75.0 m away, just outside the avoidance's range).
+const CASES: &[(&[u32], f64)] = &[
+    (&[107, 103], 93.0),
+    (&[25600, 112], 92.0),
+    (&[110, 102], 240.0),
+    (&[103, 102], 337.0),
+    (&[25600, 111], 398.0),
+    (&[107], 90.0),
+    (&[103], 105.0),
+    (&[107], 105.0),
+    (&[112], 255.0),
 ];
 
 #[test]

@@ -12,7 +12,7 @@ use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
 
 use crate::config::{GcsSilencePolicy, PayloadConfig};
 use crate::guidance;
-use crate::lost::{FleetModel, LostNeighbours};
+use crate::lost::{self, FleetModel, LostNeighbours};
 use crate::make_way::MakeWay;
 use crate::mission::{Mission, Rates};
 use crate::navigator::{Navigator, Replan, Steer};
@@ -571,12 +571,8 @@ impl Payload {
         let position = DVec3::from(state.position);
         let velocity = DVec3::from(state.velocity);
         let max_speed = self.avoid_params().max_speed_mps;
-        let range_m = self.avoid_params().max_range_m;
-        self.lost.update(
-            self.fusion.neighbours(now_s).map(|(e, _)| e),
-            position,
-            range_m,
-        );
+        self.lost
+            .update(self.fusion.neighbours(now_s).map(|(e, _)| e));
         let (climb, cruise, gains) = (self.climb_rate(), self.cruise_altitude(), self.config.gains);
         self.steer = None;
         let desired = match self.mode {
@@ -677,9 +673,10 @@ impl Payload {
         Wanted::Ground(chosen)
     }
 
-    /// The neighbours lost in the air (see `lost`), as the avoidance sees them: UAVs that
-    /// cannot manoeuvre (the own UAV takes all of the avoidance), their radius widened by how far
-    /// from the prediction they may have stopped.
+    /// The neighbours lost in the air and those whose heartbeat is overdue (see `lost`), where
+    /// the failsafe would have stopped them, as the avoidance sees them: UAVs that cannot
+    /// manoeuvre (the own UAV takes all of the avoidance), their radius widened by how far from
+    /// the prediction they may have stopped.
     fn lost_hazards(&mut self, now_s: f64, radius_m: f64) -> Vec<avoid::Neighbour> {
         let params = self.avoid_params();
         let fleet = FleetModel::new(
@@ -687,9 +684,15 @@ impl Payload {
             params.max_accel_mps2,
             self.config.ground_height_m,
         );
+        let overdue: Vec<_> = self
+            .fusion
+            .neighbours(now_s)
+            .filter_map(|(e, _)| lost::overdue(e, now_s, &fleet))
+            .collect();
         self.lost
             .hazards(now_s, &fleet)
             .into_iter()
+            .chain(overdue)
             .map(|h| avoid::Neighbour {
                 id: h.id,
                 position: h.position,

@@ -3,8 +3,10 @@
 //! A UAV whose payload died is still there: its flight controller's offboard-loss failsafe
 //! ([`OFFBOARD_LOSS`]) brakes it to a hold and, a little later, lands it where it is. Fusion
 //! forgets an entry after the heartbeat max age, and the UAV would then be invisible to the
-//! avoidance while it hovers in the swarm's way. So an airborne neighbour within the avoidance's
-//! range that drops out of fusion is kept as a *lost* neighbour: from its last report and the
+//! avoidance while it hovers in the swarm's way. So an airborne neighbour that drops out of
+//! fusion is kept as a *lost* neighbour, however far it was (a UAV 76 m away when it fell
+//! silent was flown into 13 s later, when only those within the avoidance's range were kept):
+//! from its last report and the
 //! failsafe, the avoidance gets where it must have stopped (a hazard that no longer moves, widened
 //! by what the report cannot tell), and how high it still is while it lands. It is dropped when
 //! it is heard again or when the failsafe must have put it on the ground.
@@ -67,17 +69,15 @@ pub struct LostNeighbours {
 
 impl LostNeighbours {
     /// Takes note of the neighbours fusion knows `now` (every mode: a UAV that landed on its pad
-    /// is not lost). One heard before and missing now is lost if its last report was airborne
-    /// and within `range_m` of `own` (3-D); one heard again is no longer lost.
-    pub fn update<'a>(&mut self, known: impl Iterator<Item = &'a Entry>, own: DVec3, range_m: f64) {
+    /// is not lost). One heard before and missing now is lost if its last report was airborne;
+    /// one heard again is no longer lost.
+    pub fn update<'a>(&mut self, known: impl Iterator<Item = &'a Entry>) {
         let mut now: BTreeMap<u32, Entry> = known.map(|e| (e.id, *e)).collect();
         for (id, last) in std::mem::take(&mut self.heard) {
             if now.contains_key(&id) {
                 continue;
             }
-            let airborne = !matches!(last.mode, UavMode::Ground | UavMode::Landed);
-            let near = DVec3::from(last.position).distance(own) <= range_m;
-            if airborne && near {
+            if airborne(&last) {
                 self.lost.insert(id, last);
             }
         }
@@ -113,15 +113,39 @@ impl LostNeighbours {
     }
 }
 
+/// A heartbeat is overdue this many periods after the last one (the mesh delivers within tens
+/// of milliseconds): from then on the neighbour may be dead.
+pub const OVERDUE_PERIODS: f64 = 1.25;
+
+/// Where a neighbour that fusion still knows, but whose heartbeat is overdue, would be had its
+/// payload died: `None` while it is on the ground, while its failsafe cannot have engaged yet
+/// (it certainly flies on as reported), or once it would be on the ground.
+///
+/// Fusion extrapolates every neighbour as if it flew on, for up to the heartbeat max age; a
+/// dead one has braked long before that. The avoidance keeps clear of both: this hazard is the
+/// other half of what the silence may mean.
+pub fn overdue(entry: &Entry, now_s: f64, fleet: &FleetModel) -> Option<Hazard> {
+    let age_s = now_s - entry.gps_time_s;
+    let due_s = fleet.heartbeat_period_s * OVERDUE_PERIODS;
+    (airborne(entry) && age_s > due_s && age_s > fleet.loss.after_s)
+        .then(|| predict(entry, now_s, fleet))
+        .flatten()
+}
+
+fn airborne(e: &Entry) -> bool {
+    !matches!(e.mode, UavMode::Ground | UavMode::Landed)
+}
+
 /// The failsafe's stop of a UAV last reported as `last`, seen at `now_s`; `None` once it must
 /// be on the ground.
 ///
 /// Its last command was sent between the report's GPS time and one heartbeat period later;
 /// the plant flies it for `after_s` more, then brakes. So it stopped between
 /// `p + v·after_s` (the earliest, braking at once) and `p + v·(period + after_s)` plus the
-/// braking distance `|v|²/2a`: the hazard is the middle of that segment, its spread half the
-/// length. It lands from `after_s + hold_s` after its last command: the latest start is taken,
-/// so the height is the highest it can be.
+/// braking distance `|v|²/2a`, and never beyond `p + v·age`, where it would be had it flown on
+/// (it only slows down): the hazard is the middle of that segment, its spread half the length.
+/// It lands from `after_s + hold_s` after its last command: the latest start is taken, so the
+/// height is the highest it can be.
 fn predict(last: &Entry, now_s: f64, fleet: &FleetModel) -> Option<Hazard> {
     let loss = fleet.loss;
     let p = DVec3::from(last.position);
@@ -137,8 +161,10 @@ fn predict(last: &Entry, now_s: f64, fleet: &FleetModel) -> Option<Hazard> {
     };
     let heading = v.normalize_or_zero();
     let period = fleet.heartbeat_period_s.max(0.0);
-    let nearest = v * loss.after_s;
-    let farthest = v * (period + loss.after_s) + heading * brake_m;
+    let age_s = (now_s - last.gps_time_s).max(0.0);
+    let farthest_m = (speed * (period + loss.after_s) + brake_m).min(speed * age_s);
+    let nearest_m = (speed * loss.after_s).min(farthest_m);
+    let (nearest, farthest) = (heading * nearest_m, heading * farthest_m);
     let centre = p.truncate() + (nearest + farthest) / 2.0;
     let spread_m = (farthest - nearest).length() / 2.0;
     let land_from_s = last.gps_time_s + period + loss.after_s + brake_s.max(0.0) + loss.hold_s;
@@ -190,36 +216,58 @@ mod tests {
     fn a_neighbour_missing_from_fusion_in_the_air_is_lost_until_heard_again() {
         let mut lost = LostNeighbours::default();
         let a = entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
-        lost.update([a].iter(), DVec3::new(0.0, 0.0, 30.0), 75.0);
+        lost.update([a].iter());
         assert!(lost.is_empty());
-        lost.update([].iter(), DVec3::new(0.0, 0.0, 30.0), 75.0);
+        lost.update([].iter());
         assert_eq!(lost.len(), 1);
-        lost.update([a].iter(), DVec3::new(0.0, 0.0, 30.0), 75.0);
+        lost.update([a].iter());
         assert!(lost.is_empty(), "heard again");
     }
 
     #[test]
-    fn a_neighbour_that_landed_or_was_far_is_not_lost() {
-        let own = DVec3::new(0.0, 0.0, 30.0);
+    fn a_neighbour_that_landed_is_not_lost_and_a_far_one_is() {
         let mut lost = LostNeighbours::default();
         let mut landed = entry(7, [20.0, 0.0, 0.0], [0.0; 3], 10.0);
         landed.mode = UavMode::Landed;
+        // Far now, but it hovers where the own UAV may fly in the next half minute.
         let far = entry(8, [500.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
-        lost.update([landed, far].iter(), own, 75.0);
-        lost.update([].iter(), own, 75.0);
-        assert!(lost.is_empty());
+        lost.update([landed, far].iter());
+        lost.update([].iter());
+        assert_eq!(lost.len(), 1);
+        assert_eq!(lost.hazards(14.0, &fleet())[0].id, 8);
+    }
+
+    #[test]
+    fn an_overdue_neighbour_may_have_stopped_anywhere_between_its_failsafe_and_flying_on() {
+        let f = fleet();
+        let e = entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
+        // Due again at 11 s: up to a quarter period late is no news.
+        assert_eq!(overdue(&e, 11.2, &f), None);
+        // At 11.5 s: flown on, it is at 27.5 m; braked after 1 s, at 25 m: between the two.
+        let h = overdue(&e, 11.5, &f).expect("overdue");
+        assert!((h.position.x - 26.25).abs() < 1e-9, "{h:?}");
+        assert!((h.spread_m - 1.25).abs() < 1e-9, "{h:?}");
+        // Later the segment is the failsafe's: 25 m to 36.25 m, never beyond.
+        let h = overdue(&e, 20.0, &f).expect("overdue");
+        assert!((h.position.x - 30.625).abs() < 1e-9, "{h:?}");
+        let mut landed = e;
+        landed.mode = UavMode::Landed;
+        assert_eq!(overdue(&landed, 11.5, &f), None);
+    }
+
+    #[test]
+    fn with_fast_heartbeats_a_missed_one_is_no_news_before_the_failsafe_can_engage() {
+        let f = FleetModel::new(0.2, 2.0, 0.2);
+        let e = entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
+        assert_eq!(overdue(&e, 10.9, &f), None);
+        assert!(overdue(&e, 11.1, &f).is_some());
     }
 
     #[test]
     fn the_hazard_is_where_the_failsafe_stopped_it_and_ends_on_the_ground() {
         let mut lost = LostNeighbours::default();
-        let own = DVec3::new(0.0, 0.0, 30.0);
-        lost.update(
-            [entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0)].iter(),
-            own,
-            75.0,
-        );
-        lost.update([].iter(), own, 75.0);
+        lost.update([entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0)].iter());
+        lost.update([].iter());
         let f = fleet();
         // Stopped between 20 + 5·1 = 25 and 20 + 5·2 + 25/4 = 36.25 m.
         let h = lost.hazards(14.0, &f);

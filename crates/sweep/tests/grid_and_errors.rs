@@ -110,10 +110,49 @@ fn a_bad_axis_is_an_error_naming_it() {
     one_error(&t, "1.5]", "axes.\"network.loss\"[1]", "probability");
 
     let t = GRID.replace("\"params.margin_m\"", "\"fault\"");
-    one_error(&t, "\"fault\"", "axes.fault", "cannot be a grid axis");
+    one_error(&t, "\"fault\"", "axes.fault", "a field of one");
 
     let t = GRID.replace("base = \"hils-crossing-patrol\"", "base = \"no-such.toml\"");
     one_error(&t, "\"no-such.toml\"", "base", "not a built-in scenario");
+}
+
+#[test]
+fn a_grid_adds_its_faults_to_the_base_and_varies_their_fields() {
+    let t = GRID.replace(
+        "[axes]",
+        "[[fault]]\nkind = \"payload_crash\"\nuav = 113\nfrom_s = 60.0\n\n[axes]\n\"fault[0].uav\" = [102, 107]",
+    );
+    let c = parse(&t).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(c.runs(), 2 * 3 * 2 * 2 * 2);
+    let (s, p) = c.run(c.runs() - 1).unwrap();
+    assert_eq!(
+        s.faults,
+        [scenario::Fault::PayloadCrash {
+            uav: 107,
+            at_s: 60.0
+        }]
+    );
+    assert_eq!(p["fault[0].uav"], 107);
+
+    // The base must take the faults, and an axis cannot reach past them.
+    let t = GRID.replace(
+        "[axes]",
+        "[[fault]]\nkind = \"payload_crash\"\nuav = 999\nfrom_s = 60.0\n\n[axes]",
+    );
+    one_error(&t, "[[fault]]", "fault", "999");
+    let t = GRID.replace("\"params.margin_m\"", "\"fault[0].uav\"");
+    one_error(
+        &t,
+        "0, 3]",
+        "axes.\"fault[0].uav\"[0]",
+        "no `fault` in the base",
+    );
+
+    let b = campaign::builtin("payload-crashes").unwrap();
+    assert_eq!(b.runs(), 8 * 25);
+    for k in 0..b.runs() {
+        b.run(k).unwrap();
+    }
 }
 
 #[test]

@@ -14,9 +14,13 @@ const BUILTINS: &[(&str, &str)] = &[
         "crossing-grid",
         include_str!("../../campaigns/crossing-grid.toml"),
     ),
+    (
+        "payload-crashes",
+        include_str!("../../campaigns/payload-crashes.toml"),
+    ),
 ];
 
-const NAMES: &[&str] = &["random-encounters", "crossing-grid"];
+const NAMES: &[&str] = &["random-encounters", "crossing-grid", "payload-crashes"];
 
 /// Names of the built-in campaigns.
 pub fn builtin_names() -> &'static [&'static str] {

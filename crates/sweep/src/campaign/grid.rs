@@ -14,11 +14,18 @@ use super::read::{self, Reader};
 use super::seed;
 
 /// The keys of a grid campaign besides name, description, kind and seed.
-pub(crate) const KEYS: &[&str] = &["base", "seeds_per_cell", "axes"];
+pub(crate) const KEYS: &[&str] = &["base", "seeds_per_cell", "axes", "fault"];
 
-/// The parts of a scenario a grid may not vary: the campaign names and seeds runs itself, and
-/// faults are lists of tables, not values.
-const FORBIDDEN: &[&str] = &["name", "seed", "fault"];
+/// The parts of a scenario a grid may not vary: the campaign names and seeds runs itself.
+/// Faults are lists of tables: a grid varies a field of one (`fault[0].from_s`), never the list.
+const FORBIDDEN: &[&str] = &["name", "seed"];
+
+/// Whether `path` names a field of one fault (`fault[2].uav`), the only way into the faults.
+fn is_fault_field(path: &str) -> bool {
+    path.strip_prefix("fault[")
+        .and_then(|rest| rest.split_once("]."))
+        .is_some_and(|(i, field)| i.parse::<usize>().is_ok() && !field.is_empty())
+}
 
 /// One step of an axis path.
 #[derive(Debug, Clone, PartialEq)]
@@ -171,6 +178,7 @@ pub(crate) fn read(r: &mut Reader<'_>, root: &DeTable<'_>, origin: &Path) -> Opt
             }
         }
     };
+    let base = with_campaign_faults(r, root, base)?;
     let seeds_per_cell = r.int(root, "seeds_per_cell", "", 1).unwrap_or(1) as u64;
     let base_doc = base_table(&base);
     let empty = DeTable::new();
@@ -186,7 +194,17 @@ pub(crate) fn read(r: &mut Reader<'_>, root: &DeTable<'_>, origin: &Path) -> Opt
             r.fail(
                 key_span.clone(),
                 &field,
-                format!("`{f}` cannot be a grid axis (the campaign sets names and seeds; faults are not axis values)"),
+                format!("`{f}` cannot be a grid axis (the campaign sets names and seeds)"),
+            );
+            continue;
+        }
+        if (name == "fault" || name.starts_with("fault.") || name.starts_with("fault["))
+            && !is_fault_field(&name)
+        {
+            r.fail(
+                key_span.clone(),
+                &field,
+                "the faults are a list of tables: an axis varies a field of one, e.g. `fault[0].from_s`",
             );
             continue;
         }
@@ -234,6 +252,50 @@ pub(crate) fn read(r: &mut Reader<'_>, root: &DeTable<'_>, origin: &Path) -> Opt
         seeds_per_cell,
         axes,
     })
+}
+
+/// The base scenario with the campaign's own `[[fault]]` tables after its faults (so a grid
+/// can vary where and when a fault strikes a built-in scenario); the scenario crate checks the
+/// result, and its complaint is reported at the campaign's `fault` key.
+fn with_campaign_faults(
+    r: &mut Reader<'_>,
+    root: &DeTable<'_>,
+    base: scenario::Scenario,
+) -> Option<scenario::Scenario> {
+    let Some(at) = root.get("fault").map(|v| v.span()) else {
+        return Some(base);
+    };
+    let added = r
+        .text()
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|mut t| t.remove("fault"));
+    let Some(toml::Value::Array(added)) = added else {
+        r.fail(
+            at,
+            "fault",
+            "faults are `[[fault]]` tables, as in a scenario file",
+        );
+        return None;
+    };
+    let mut doc = base_table(&base);
+    let mut faults = match doc.remove("fault") {
+        Some(toml::Value::Array(a)) => a,
+        _ => Vec::new(),
+    };
+    faults.extend(added);
+    doc.insert("fault".into(), toml::Value::Array(faults));
+    match apply(&doc, &[], "grid") {
+        Ok(s) => Some(s),
+        Err(m) => {
+            r.fail(
+                at,
+                "fault",
+                format!("with the campaign's faults, the base scenario: {m}"),
+            );
+            None
+        }
+    }
 }
 
 /// `[axes]` with quoted dotted keys (`"network.loss" = [...]`) or nested tables
