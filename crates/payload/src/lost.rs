@@ -113,9 +113,12 @@ impl LostNeighbours {
     }
 }
 
-/// A heartbeat is overdue this many periods after the last one (the mesh delivers within tens
-/// of milliseconds): from then on the neighbour may be dead.
-pub const OVERDUE_PERIODS: f64 = 1.25;
+/// A heartbeat is overdue this many periods after the last one: the next is due one period
+/// later, and when its direct copy is lost a neighbour relays it up to one interval after that.
+/// From then on the neighbour may be dead. (1.25 periods, which ignored the relays, put the
+/// hazard beside half the live neighbours of a lossy mesh: separation violations of the
+/// random-encounters campaign rose from 4 runs to 7.)
+pub const OVERDUE_PERIODS: f64 = 2.0;
 
 /// Where a neighbour that fusion still knows, but whose heartbeat is overdue, would be had its
 /// payload died: `None` while it is on the ground, while its failsafe cannot have engaged yet
@@ -241,18 +244,18 @@ mod tests {
     fn an_overdue_neighbour_may_have_stopped_anywhere_between_its_failsafe_and_flying_on() {
         let f = fleet();
         let e = entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
-        // Due again at 11 s: up to a quarter period late is no news.
-        assert_eq!(overdue(&e, 11.2, &f), None);
-        // At 11.5 s: flown on, it is at 27.5 m; braked after 1 s, at 25 m: between the two.
-        let h = overdue(&e, 11.5, &f).expect("overdue");
-        assert!((h.position.x - 26.25).abs() < 1e-9, "{h:?}");
-        assert!((h.spread_m - 1.25).abs() < 1e-9, "{h:?}");
+        // Due again at 11 s, or relayed by 12 s: no news before.
+        assert_eq!(overdue(&e, 11.9, &f), None);
+        // At 12.5 s: flown on, it is at 32.5 m; braked after 1 s, at 25 m: between the two.
+        let h = overdue(&e, 12.5, &f).expect("overdue");
+        assert!((h.position.x - 28.75).abs() < 1e-9, "{h:?}");
+        assert!((h.spread_m - 3.75).abs() < 1e-9, "{h:?}");
         // Later the segment is the failsafe's: 25 m to 36.25 m, never beyond.
         let h = overdue(&e, 20.0, &f).expect("overdue");
         assert!((h.position.x - 30.625).abs() < 1e-9, "{h:?}");
         let mut landed = e;
         landed.mode = UavMode::Landed;
-        assert_eq!(overdue(&landed, 11.5, &f), None);
+        assert_eq!(overdue(&landed, 12.5, &f), None);
     }
 
     #[test]
