@@ -445,34 +445,30 @@ pub fn went_silent(cx: &Context<'_>, a: u32) -> Option<Evidence> {
 }
 
 /// A scenario fault that touches `a` or `b` (or every link) during `[from_s, to_s]`, described.
+/// No catch-all arm: a new fault kind must say here whether it can explain a violation.
 fn fault_in(f: &scenario::Fault, a: u32, b: u32, from_s: f64, to_s: f64) -> Option<String> {
     let overlaps = |f0: f64, f1: f64| f0 <= to_s && f1 >= from_s;
-    match f {
+    let involved = |uav: u32| uav == a || uav == b;
+    match *f {
         scenario::Fault::Outage {
             uav,
             from_s: f0,
             to_s: f1,
-        } if (*uav == a || *uav == b) && overlaps(*f0, *f1) => {
-            Some(format!("outage of UAV {uav} {f0:.1}–{f1:.1} s"))
-        }
+        } => (involved(uav) && overlaps(f0, f1))
+            .then(|| format!("outage of UAV {uav} {f0:.1}–{f1:.1} s")),
         scenario::Fault::Loss {
             from_s: f0,
             to_s: f1,
             loss,
-        } if overlaps(*f0, *f1) => Some(format!("loss {loss} on every link {f0:.1}–{f1:.1} s")),
+        } => overlaps(f0, f1).then(|| format!("loss {loss} on every link {f0:.1}–{f1:.1} s")),
         scenario::Fault::Latency {
             from_s: f0,
             to_s: f1,
             extra_ms,
-        } if overlaps(*f0, *f1) => Some(format!(
-            "latency +{extra_ms} ms on every link {f0:.1}–{f1:.1} s"
-        )),
-        scenario::Fault::PayloadCrash { uav, at_s }
-            if (*uav == a || *uav == b) && *at_s <= to_s =>
-        {
-            Some(format!("the payload of UAV {uav} crashed at {at_s:.1} s"))
-        }
-        _ => None,
+        } => overlaps(f0, f1)
+            .then(|| format!("latency +{extra_ms} ms on every link {f0:.1}–{f1:.1} s")),
+        scenario::Fault::PayloadCrash { uav, at_s } => (involved(uav) && at_s <= to_s)
+            .then(|| format!("the payload of UAV {uav} crashed at {at_s:.1} s")),
     }
 }
 
