@@ -2,18 +2,23 @@
 //!
 //! A UAV whose payload died is still there: its flight controller's offboard-loss failsafe
 //! ([`OFFBOARD_LOSS`]) brakes it to a hold and, a little later, lands it where it is. Fusion
-//! forgets an entry after the heartbeat max age, and the UAV would then be invisible to the
-//! avoidance while it hovers in the swarm's way. So an airborne neighbour that drops out of
-//! fusion is kept as a *lost* neighbour, however far it was (a UAV 76 m away when it fell
-//! silent was flown into 13 s later, when only those within the avoidance's range were kept):
-//! from its last report and the
-//! failsafe, the avoidance gets where it must have stopped (a hazard that no longer moves, widened
-//! by what the report cannot tell), and how high it still is while it lands. It is dropped when
-//! it is heard again or when the failsafe must have put it on the ground.
+//! flies a silent neighbour on at its last velocity until the heartbeat max age, then forgets
+//! it, and the UAV would be invisible to the avoidance while it hovers in the swarm's way. So:
+//! - a neighbour fusion still knows whose heartbeat is [`overdue`] also gets a hazard where the
+//!   failsafe would have stopped it (the avoidance keeps clear of both meanings of the silence);
+//! - an airborne neighbour that drops out of fusion is kept as a *lost* neighbour, however far it
+//!   was (one 75.0 m away when fusion dropped it, just outside the avoidance's range, was flown
+//!   into 12 s later when only those within range were kept).
+//!
+//! From its last report and the failsafe, the avoidance gets where it must have stopped (a
+//! hazard that no longer moves, widened by what the report cannot tell), and how high it still
+//! is while it lands. A lost neighbour is dropped when it is heard again or when the failsafe
+//! must have put it on the ground.
 //!
 //! A UAV that is only out of radio contact (its payload alive, still flying) looks the same
-//! from outside; the hazard is then a place the others keep clear of for a while, which costs a
-//! detour and never a conflict.
+//! from outside; the hazard is then a place the others keep clear of for a while: a detour, and
+//! one more UAV the own one avoids alone, which is why a heartbeat is overdue only once even a
+//! relayed copy must have come (see [`OVERDUE_PERIODS`]).
 
 use std::collections::BTreeMap;
 
