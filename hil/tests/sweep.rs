@@ -220,6 +220,25 @@ fn a_grid_finds_its_breaking_point() {
 }
 
 #[test]
+fn a_scripted_payload_crash_is_excused_in_the_records_as_in_the_verdict() {
+    let d = dir("crashes");
+    let out = d.join("out");
+    // The first two runs of the built-in campaign: UAV 113's payload crashes at 60 s, 75 s.
+    let r = sweep(&["payload-crashes", "--runs", "2", "--out", path(&out)]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    for line in read(&out.join("runs.jsonl")).lines() {
+        let run: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert_eq!(run["params"]["fault[0].uav"], 113, "{run:#}");
+        assert_eq!(run["verdict"], "PASS", "{run:#}");
+        // The dead UAV did not finish, and that is no failure of the run.
+        assert_eq!(run["completed"], 7, "{run:#}");
+        assert_eq!(run["incomplete"], serde_json::json!({}), "{run:#}");
+        assert_eq!(run["failure_classes"], serde_json::json!([]), "{run:#}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
 fn ctrl_c_keeps_what_finished_and_resume_completes() {
     let d = dir("resume");
     let campaign = d.join("small.toml");

@@ -23,14 +23,15 @@ pub fn from_summary(
     if !j.obstacle_violations.is_empty() {
         classes.push(FailureClass::Obstacle);
     }
-    if !j.all_completed {
+    // A UAV whose payload crashed as the scenario scripted is excused, as in the verdict.
+    if j.uavs.iter().any(|u| u.fails_the_run()) {
         classes.push(FailureClass::Incomplete);
     }
     if j.unexpected_events().next().is_some() {
         classes.push(FailureClass::Event);
     }
     let mut incomplete: BTreeMap<String, u32> = BTreeMap::new();
-    for u in j.uavs.iter().filter(|u| !u.completed) {
+    for u in j.uavs.iter().filter(|u| u.fails_the_run()) {
         let class = u.reason_class.clone().unwrap_or_else(|| "unknown".into());
         *incomplete.entry(class).or_default() += 1;
     }
