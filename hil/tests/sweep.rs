@@ -235,6 +235,8 @@ fn a_scripted_payload_crash_is_excused_in_the_records_as_in_the_verdict() {
         assert_eq!(run["incomplete"], serde_json::json!({}), "{run:#}");
         assert_eq!(run["failure_classes"], serde_json::json!([]), "{run:#}");
     }
+    let report: serde_json::Value = serde_json::from_str(&read(&out.join("report.json"))).unwrap();
+    assert_eq!(report["rates"]["incomplete"]["count"], 0, "{report:#}");
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -98,8 +98,9 @@ pub(crate) fn finite(v: Option<f64>) -> Option<f64> {
 
 /// Incomplete UAVs of a run: the sum of its reasons, or the UAVs that did not finish.
 pub(crate) fn incomplete_uavs(r: &RunRecord) -> u64 {
-    let by_reason: u64 = r.incomplete.values().map(|&n| n as u64).sum();
-    by_reason.max(r.uavs.saturating_sub(r.completed) as u64 * (r.verdict != "CRASH") as u64)
+    // Every UAV that fails the run has a reason; one excused (its payload crashed as the
+    // scenario scripted) did not complete and has none, so `uavs - completed` would count it.
+    r.incomplete.values().map(|&n| n as u64).sum()
 }
 
 fn lowest(records: &[RunRecord], key: impl Fn(&RunRecord) -> Option<f64>) -> Vec<WorstCase> {
