@@ -96,7 +96,7 @@ pub(crate) fn finite(v: Option<f64>) -> Option<f64> {
     v.filter(|x| x.is_finite())
 }
 
-/// Incomplete UAVs of a run: the sum of its reasons, or the UAVs that did not finish.
+/// Incomplete UAVs of a run: those that fail it, summed over their reasons.
 pub(crate) fn incomplete_uavs(r: &RunRecord) -> u64 {
     // Every UAV that fails the run has a reason; one excused (its payload crashed as the
     // scenario scripted) did not complete and has none, so `uavs - completed` would count it.
