@@ -12,7 +12,7 @@ use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
 
 use crate::config::{GcsSilencePolicy, PayloadConfig};
 use crate::guidance;
-use crate::lost::{self, FleetModel, LostNeighbours};
+use crate::lost::{FleetModel, LostNeighbours};
 use crate::make_way::MakeWay;
 use crate::mission::{Mission, Rates};
 use crate::navigator::{Navigator, Replan, Steer};
@@ -684,15 +684,9 @@ impl Payload {
             params.max_accel_mps2,
             self.config.ground_height_m,
         );
-        let overdue: Vec<_> = self
-            .fusion
-            .neighbours(now_s)
-            .filter_map(|(e, _)| lost::overdue(e, now_s, &fleet))
-            .collect();
         self.lost
             .hazards(now_s, &fleet)
             .into_iter()
-            .chain(overdue)
             .map(|h| avoid::Neighbour {
                 id: h.id,
                 position: h.position,

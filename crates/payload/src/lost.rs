@@ -92,8 +92,10 @@ impl LostNeighbours {
         self.heard = std::mem::take(&mut now);
     }
 
-    /// The lost neighbours still in the air at `now_s`, where the failsafe put them; those
-    /// that must be on the ground by now are forgotten.
+    /// The lost neighbours still in the air at `now_s`, where the failsafe put them (those
+    /// that must be on the ground by now are forgotten), then the heard ones whose heartbeat is
+    /// [`overdue`], where it would have put them; call after [`LostNeighbours::update`] of the
+    /// same instant.
     pub fn hazards(&mut self, now_s: f64, fleet: &FleetModel) -> Vec<Hazard> {
         let mut out = Vec::new();
         self.lost
@@ -104,6 +106,7 @@ impl LostNeighbours {
                 }
                 None => false,
             });
+        out.extend(self.heard.values().filter_map(|e| overdue(e, now_s, fleet)));
         out
     }
 

@@ -116,12 +116,19 @@ fn a_bad_axis_is_an_error_naming_it() {
     one_error(&t, "\"no-such.toml\"", "base", "not a built-in scenario");
 }
 
+/// GRID with a `[[fault]]` crashing `uav`'s payload at 60 s, then `axes` more axes.
+fn grid_with_crash(uav: u32, axes: &str) -> String {
+    GRID.replace(
+        "[axes]",
+        &format!(
+            "[[fault]]\nkind = \"payload_crash\"\nuav = {uav}\nfrom_s = 60.0\n\n[axes]\n{axes}"
+        ),
+    )
+}
+
 #[test]
 fn a_grid_adds_its_faults_to_the_base_and_varies_their_fields() {
-    let t = GRID.replace(
-        "[axes]",
-        "[[fault]]\nkind = \"payload_crash\"\nuav = 113\nfrom_s = 60.0\n\n[axes]\n\"fault[0].uav\" = [102, 107]",
-    );
+    let t = grid_with_crash(113, "\"fault[0].uav\" = [102, 107]");
     let c = parse(&t).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(c.runs(), 2 * 3 * 2 * 2 * 2);
     let (s, p) = c.run(c.runs() - 1).unwrap();
@@ -135,10 +142,7 @@ fn a_grid_adds_its_faults_to_the_base_and_varies_their_fields() {
     assert_eq!(p["fault[0].uav"], 107);
 
     // The base must take the faults, and an axis cannot reach past them.
-    let t = GRID.replace(
-        "[axes]",
-        "[[fault]]\nkind = \"payload_crash\"\nuav = 999\nfrom_s = 60.0\n\n[axes]",
-    );
+    let t = grid_with_crash(999, "");
     one_error(&t, "[[fault]]", "fault", "999");
     let t = GRID.replace("\"params.margin_m\"", "\"fault[0].uav\"");
     one_error(
