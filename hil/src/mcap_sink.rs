@@ -39,6 +39,8 @@ struct DecisionOut<'a> {
     decision: &'a avoid::Decision,
     #[serde(skip_serializing_if = "Option::is_none")]
     inputs: Option<&'a avoid::DecisionInputs>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    route: Option<&'a avoid::RouteState>,
 }
 
 /// The run's scenario, as TOML, at log time 0.
@@ -261,12 +263,17 @@ impl<W: Write + Seek> Sink for McapSink<W> {
                 id,
                 decision,
                 inputs,
+                route,
             } => self.json(
                 &topics::uav_decision(id),
                 schemas::DECISION.0,
                 &schemas::DECISION.1,
                 t_ns,
-                &DecisionOut { decision, inputs },
+                &DecisionOut {
+                    decision,
+                    inputs,
+                    route,
+                },
             ),
             Recorded::Rejected {
                 receiver,

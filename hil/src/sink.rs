@@ -70,6 +70,8 @@ pub enum Recorded<'a> {
         decision: &'a avoid::Decision,
         /// What it was made from (`None`: not known, e.g. a board without inputs).
         inputs: Option<&'a avoid::DecisionInputs>,
+        /// The route layer's state behind it (`None`: not following a route, or not known).
+        route: Option<&'a avoid::RouteState>,
     },
     /// A datagram a receiver rejected (forged, replayed, malformed...).
     Rejected {

@@ -92,6 +92,20 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
                 "no {topic} in run.mcap"
             );
         }
+        // The payload process sends the route layer's state with each decision on its route.
+        let topic = record::topics::uav_decision(u.id);
+        let with_route = messages
+            .iter()
+            .filter(|m| m.topic == topic)
+            .filter(|m| {
+                serde_json::from_slice::<serde_json::Value>(&m.data)
+                    .is_ok_and(|d| d["route"]["waypoint"].is_array())
+            })
+            .count();
+        assert!(
+            with_route > 100,
+            "{topic}: {with_route} decisions with a route"
+        );
     }
     for topic in [
         record::topics::GCS_COMMAND,

@@ -46,6 +46,29 @@ pub struct DecisionRecord {
     /// What it was made from.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inputs: Option<DecisionInputs>,
+    /// The route layer's state behind the desired velocity, when the UAV follows a route
+    /// (its mission or the way back to its launch point).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub route: Option<RouteState>,
+}
+
+/// What the layer above the avoidance (the payload's route layer) was doing when it asked for
+/// the desired velocity: recorded beside each decision, so a replay can tell a UAV that is
+/// stuck, or standing aside for a neighbour, from one that is merely slow. Not an input of
+/// [`decide`](crate::decide).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RouteState {
+    /// The waypoint the desired velocity points at `[x, y]`.
+    pub waypoint: [f64; 2],
+    /// Route length left to the goal (m).
+    pub remaining_m: f64,
+    /// Seconds since the remaining length last shrank.
+    pub stalled_s: f64,
+    /// No progress to the goal for a while, and none since (the heartbeat says so too).
+    pub stuck: bool,
+    /// Holding at its goal, it stands aside for this neighbour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub making_way_for: Option<u32>,
 }
 
 #[cfg(test)]
@@ -83,6 +106,13 @@ mod tests {
         let record = DecisionRecord {
             decision: decision.clone(),
             inputs: Some(inputs),
+            route: Some(RouteState {
+                waypoint: [120.0, -3.5],
+                remaining_m: 130.25,
+                stalled_s: 0.75,
+                stuck: false,
+                making_way_for: None,
+            }),
         };
         let json = serde_json::to_string(&record).unwrap();
         let back: DecisionRecord = serde_json::from_str(&json).unwrap();
@@ -92,6 +122,6 @@ mod tests {
         // A trace without inputs (an older recording) still reads.
         let old = serde_json::to_string(&decision).unwrap();
         let back: DecisionRecord = serde_json::from_str(&old).unwrap();
-        assert_eq!((back.decision, back.inputs), (decision, None));
+        assert_eq!((back.decision, back.inputs, back.route), (decision, None, None));
     }
 }

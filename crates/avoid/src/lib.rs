@@ -152,7 +152,7 @@ pub use decide::{Scratch, decide, decide_with};
 pub use decision::{Constraint, ConstraintKind, Decision, DecisionMode, Fallback, Source};
 pub use gather::{Agent, Neighbour};
 pub use glam::{DVec2, DVec3};
-pub use inputs::{DecisionInputs, DecisionRecord};
+pub use inputs::{DecisionInputs, DecisionRecord, RouteState};
 pub use obstacles::{ConvexPiece, ObstacleError, ObstacleShape, Obstacles};
 pub use params::{Params, ParamsError, Variant};
 pub use polygon::{centroid, convex_decomposition, is_convex, signed_area};

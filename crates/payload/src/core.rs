@@ -668,7 +668,13 @@ impl Payload {
             t_s: now_s,
             decision: Box::new(decision),
             inputs: Box::new(inputs),
-            route: self.steer,
+            route: self.steer.map(|s| avoid::RouteState {
+                waypoint: s.waypoint.to_array(),
+                remaining_m: s.remaining_m,
+                stalled_s: s.stalled_s,
+                stuck: s.stuck,
+                making_way_for: self.make_way.for_id(),
+            }),
         });
         Wanted::Ground(chosen)
     }
@@ -779,6 +785,9 @@ impl Payload {
         let arrived = self.mission.as_ref().is_some_and(|m| m.route.arrived());
         if self.mode == UavMode::Mission && arrived {
             bits |= status::ARRIVED;
+        }
+        if self.mode == UavMode::Mission && !arrived && self.steer.is_some_and(|s| s.stuck) {
+            bits |= status::STUCK;
         }
         match self.last_decision_mode {
             Some(avoid::DecisionMode::NoAdmissibleVelocity) => {

@@ -106,7 +106,9 @@ pub use crate::config::{GcsSilencePolicy, PayloadConfig};
 pub use crate::core::{DEFAULT_RATES, Payload, PayloadError};
 pub use crate::guidance::{Gains, along};
 pub use crate::lost::{FleetModel, Hazard, LostNeighbours};
-pub use crate::make_way::{MakeWay, NEAR_WAYPOINT_FACTOR, STEP_ASIDE_FACTOR, YIELD_S, Yield};
+pub use crate::make_way::{
+    MakeWay, NEAR_WAYPOINT_FACTOR, STEP_ASIDE_FACTOR, STUCK_NEAR_FACTOR, YIELD_S, Yield,
+};
 pub use crate::mission::{Mission, MissionError, Rates, obstacle_from_wire, variant_from_wire};
 pub use crate::navigator::{Navigator, Planned, Replan, Steer};
 pub use crate::output::{Event, Transmit};

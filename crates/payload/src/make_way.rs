@@ -14,6 +14,12 @@
 //! waypoint (so clear of that waypoint wherever it is), moving the hold while it is still in
 //! the way, and goes back once it has not been in the way for [`YIELD_S`]. Two arrived UAVs
 //! never yield to each other, so nothing oscillates.
+//!
+//! Holders also make way for a neighbour that says it is stuck (`status::STUCK`: no progress
+//! to its goal for a while) within [`STUCK_NEAR_FACTOR`] × the safe distance: goals side by
+//! side make a line of holders closer together than two planning radii, a wall that a UAV
+//! still flying its mission cannot pass, and none of them is near its waypoint. Each steps
+//! [`STEP_ASIDE_FACTOR`] × the safe distance further from it, which opens the line.
 
 use glam::DVec2;
 use proto::uav_to_uav::{Entry, UavMode, status};
@@ -22,6 +28,10 @@ use proto::uav_to_uav::{Entry, UavMode, status};
 pub const NEAR_WAYPOINT_FACTOR: f64 = 2.0;
 /// How far the holder steps aside (× safe distance).
 pub const STEP_ASIDE_FACTOR: f64 = 2.0;
+/// A holder this close to a stuck neighbour (× safe distance) makes way for it: holders
+/// standing 20–35 m apart (goals on a line) are a wall a neighbour cannot pass, each of them
+/// within about two safe distances of it while it waits.
+pub const STUCK_NEAR_FACTOR: f64 = 3.0;
 /// Seconds the holder stays aside after it was last in the way.
 pub const YIELD_S: f64 = 20.0;
 
@@ -62,17 +72,38 @@ impl MakeWay {
         safe_m: f64,
         neighbours: impl Iterator<Item = &'a Entry>,
     ) -> Yield {
-        let blocked = neighbours
-            .filter(|n| in_the_way(n, own, safe_m))
-            .min_by(|a, b| a.cost.total_cmp(&b.cost));
+        let mut near_waypoint: Option<&Entry> = None;
+        let mut stuck: Option<(&Entry, f64)> = None;
+        let aside_for = self.aside.map(|a| a.for_id);
+        for n in neighbours {
+            if in_the_way(n, own, safe_m) {
+                if near_waypoint.is_none_or(|b| n.cost < b.cost) {
+                    near_waypoint = Some(n);
+                }
+            } else if let Some(d) = stuck_beside(n, own, safe_m, aside_for == Some(n.id))
+                && stuck.is_none_or(|(_, best)| d < best)
+            {
+                stuck = Some((n, d));
+            }
+        }
+        // The neighbour's waypoint is somewhere within `cost` of it: a hold that far plus the
+        // step beyond the neighbour is clear of it wherever it is. (A step from the own goal
+        // could land on that waypoint: the two then stood off for good.) A stuck neighbour's
+        // waypoint is far off: the hold is a step further from it than the holder is, set once
+        // (a hold that followed the holder outwards would never settle).
+        let chosen = near_waypoint
+            .map(|n| (n, f64::from(n.cost), false))
+            .or(stuck.map(|(n, d)| (n, d, true)));
         let mut started_for = None;
-        if let Some(n) = blocked {
+        if let Some((n, beyond_m, set_once)) = chosen {
             let from = DVec2::new(n.position[0], n.position[1]);
-            let away = (own - from).try_normalize().unwrap_or(DVec2::X);
-            // The neighbour's waypoint is somewhere within `cost` of it: a hold that far plus
-            // the step from the neighbour is clear of it wherever it is. (A step from the own
-            // goal could land on that waypoint: the two then stood off for good.)
-            let hold = from + away * (f64::from(n.cost) + STEP_ASIDE_FACTOR * safe_m);
+            let hold = match self.aside {
+                Some(a) if set_once && a.for_id == n.id => a.hold,
+                _ => {
+                    let away = (own - from).try_normalize().unwrap_or(DVec2::X);
+                    from + away * (beyond_m + STEP_ASIDE_FACTOR * safe_m)
+                }
+            };
             if self.aside.is_none() {
                 started_for = Some(n.id);
             }
@@ -95,6 +126,23 @@ impl MakeWay {
     pub fn for_id(&self) -> Option<u32> {
         self.aside.map(|a| a.for_id)
     }
+}
+
+/// The distance to neighbour `n` when it is stuck in its mission within
+/// [`STUCK_NEAR_FACTOR`] × the safe distance of the holder at `own`, or, once the holder has
+/// stepped aside for it, within that plus the step (so the holder stays aside while the
+/// neighbour is stuck, instead of coming back into the way and stepping again).
+fn stuck_beside(n: &Entry, own: DVec2, safe_m: f64, aside_for_it: bool) -> Option<f64> {
+    let d = own.distance(DVec2::new(n.position[0], n.position[1]));
+    let reach = match aside_for_it {
+        true => STUCK_NEAR_FACTOR + STEP_ASIDE_FACTOR,
+        false => STUCK_NEAR_FACTOR,
+    };
+    (n.mode == UavMode::Mission
+        && n.status & status::ARRIVED == 0
+        && n.status & status::STUCK != 0
+        && d <= reach * safe_m)
+        .then_some(d)
 }
 
 /// Whether the holder at `own` may be on the waypoint of neighbour `n`.
@@ -182,5 +230,58 @@ mod tests {
         let all = [arrived, far_from_its_waypoint, far_from_me, recovering];
         let y = mw.hold(0.0, goal, goal, 15.0, all.iter());
         assert_eq!((y.hold, y.started_for), (goal, None));
+    }
+
+    #[test]
+    fn holders_beside_a_stuck_neighbour_open_the_way_once_and_come_back() {
+        let mut mw = MakeWay::default();
+        let goal = DVec2::ZERO;
+        // 25 m off, far from its waypoint, stuck: the holder steps 30 m further from it.
+        let stuck = nb(7, [-25.0, 0.0], 300.0, status::STUCK);
+        let y = mw.hold(0.0, goal, goal, 15.0, [stuck].iter());
+        assert_eq!((y.hold, y.started_for), (DVec2::new(30.0, 0.0), Some(7)));
+        // On its way out it is still beside the neighbour: the hold stays where it was set.
+        let y = mw.hold(5.0, DVec2::new(15.0, 0.0), goal, 15.0, [stuck].iter());
+        assert_eq!((y.hold, y.started_for), (DVec2::new(30.0, 0.0), None));
+        // Aside (55 m off, beyond the 45 m that start a step) it stays while the neighbour is
+        // stuck, and goes back YIELD_S after it no longer is.
+        let y = mw.hold(6.0, DVec2::new(30.0, 0.0), goal, 15.0, [stuck].iter());
+        assert_eq!(y.hold.x, 30.0);
+        let moving = nb(7, [-25.0, 0.0], 300.0, 0);
+        let y = mw.hold(
+            6.0 + YIELD_S - 0.5,
+            DVec2::new(30.0, 0.0),
+            goal,
+            15.0,
+            [moving].iter(),
+        );
+        assert_eq!(y.hold.x, 30.0);
+        assert_eq!(
+            mw.hold(6.0 + YIELD_S + 0.5, goal, goal, 15.0, [moving].iter())
+                .hold,
+            goal
+        );
+    }
+
+    #[test]
+    fn nobody_yields_to_a_stuck_uav_far_off_or_arrived_or_out_of_its_mission() {
+        let mut mw = MakeWay::default();
+        let goal = DVec2::ZERO;
+        let far = nb(7, [-46.0, 0.0], 300.0, status::STUCK);
+        let arrived = nb(8, [-20.0, 0.0], 300.0, status::STUCK | status::ARRIVED);
+        let mut landing = nb(9, [-20.0, 0.0], 300.0, status::STUCK);
+        landing.mode = UavMode::Land;
+        let y = mw.hold(0.0, goal, goal, 15.0, [far, arrived, landing].iter());
+        assert_eq!((y.hold, y.started_for), (goal, None));
+    }
+
+    #[test]
+    fn a_neighbour_near_its_waypoint_comes_before_a_stuck_one() {
+        let mut mw = MakeWay::default();
+        let goal = DVec2::ZERO;
+        let stuck = nb(7, [0.0, -20.0], 300.0, status::STUCK);
+        let needs_the_spot = nb(8, [-20.0, 0.0], 22.0, 0);
+        let y = mw.hold(0.0, goal, goal, 15.0, [stuck, needs_the_spot].iter());
+        assert_eq!((y.hold, y.started_for), (DVec2::new(32.0, 0.0), Some(8)));
     }
 }

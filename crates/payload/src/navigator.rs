@@ -3,7 +3,7 @@
 
 use glam::DVec2;
 
-use crate::progress::Progress;
+use crate::progress::{PROGRESS_STEP_M, Progress};
 use crate::roadmap::{Path, PathKind, Roadmap, path_length};
 
 /// How far a side-step goes when a UAV is stuck on a straight leg (m): about two safe
@@ -41,6 +41,9 @@ pub struct Steer {
     pub remaining_m: f64,
     /// Seconds since the remaining length last shrank.
     pub stalled_s: f64,
+    /// Stuck (no progress for [`crate::progress::STUCK_AFTER_S`]) and no progress since: the
+    /// heartbeat says so, and arrived UAVs near it make way (see `make_way`).
+    pub stuck: bool,
 }
 
 /// A new route, for the events.
@@ -62,6 +65,11 @@ pub struct Navigator {
     progress: Option<Progress>,
     banned: Vec<DVec2>,
     times_stuck: u32,
+    /// Stuck, at this straight-line distance from the goal, and not closer by
+    /// [`PROGRESS_STEP_M`] since (kept apart from the route's progress watch, which a new route
+    /// or a side-step starts afresh: flying a side-step is progress on its route, not towards
+    /// the goal).
+    stuck_at_m: Option<f64>,
     last_plan_s: f64,
 }
 
@@ -86,6 +94,7 @@ impl Navigator {
             self.goal = Some(goal);
             self.banned.clear();
             self.times_stuck = 0;
+            self.stuck_at_m = None;
             self.side_step = None;
             planned = Some(self.replan(Replan::NewGoal, position, goal, roadmap));
         }
@@ -110,10 +119,19 @@ impl Navigator {
         let progress = self
             .progress
             .get_or_insert_with(|| Progress::new(now_s, remaining));
+        let to_goal_m = position.distance(goal);
+        if to_goal_m <= arrival_m
+            || self
+                .stuck_at_m
+                .is_some_and(|m| to_goal_m <= m - PROGRESS_STEP_M)
+        {
+            self.stuck_at_m = None;
+        }
         if position.distance(goal) <= arrival_m {
             progress.restart(now_s, remaining);
         } else if progress.update(now_s, remaining) {
             self.times_stuck += 1;
+            self.stuck_at_m.get_or_insert(to_goal_m);
             let why = Replan::Stuck {
                 stalled_s: crate::progress::STUCK_AFTER_S,
                 times: self.times_stuck,
@@ -133,6 +151,7 @@ impl Navigator {
             waypoint,
             remaining_m: self.remaining(position),
             stalled_s,
+            stuck: self.stuck_at_m.is_some(),
         };
         (steer, planned)
     }

@@ -2,7 +2,7 @@
 
 use proto::uav_to_uav::UavMode;
 
-use crate::navigator::{Replan, Steer};
+use crate::navigator::Replan;
 use crate::roadmap::PathKind;
 
 /// Something for the driver to send.
@@ -29,7 +29,7 @@ pub enum Event {
         inputs: Box<avoid::DecisionInputs>,
         /// The route layer's waypoint and progress behind the desired velocity (in Mission
         /// and Recover; `None` in the other modes).
-        route: Option<Steer>,
+        route: Option<avoid::RouteState>,
     },
     /// The route layer planned a route to the goal.
     Route {

@@ -1,11 +1,16 @@
-//! Making way, pure loop: a UAV holding at the goal of its `goto` and a neighbour that stopped
-//! 18 m short of its own waypoint (next to that goal) face each other; neither VO moves (the
-//! holder is not threatened, the neighbour may not approach). The holder steps aside for the
-//! neighbour, says so, and goes back once the neighbour reports it has arrived.
+//! Making way, pure loop: a UAV flies a `goto` to its goal and holds there, beside one scripted
+//! neighbour whose heartbeats the test writes.
+//! - A neighbour that stopped 18 m short of its own waypoint (next to the holder's goal): neither
+//!   VO moves (the holder is not threatened, the neighbour may not approach). The holder steps
+//!   aside, says so, and goes back once the neighbour reports it has arrived.
+//! - A neighbour stuck beside the holder, far from its waypoint (a line of holders is a wall): the
+//!   holder steps further from it, and goes back once it is no longer stuck.
+//! - The other side: a UAV whose goal a parked neighbour blocks says it is stuck in its
+//!   heartbeats, and stops saying so once it gets closer.
 
 mod common;
 
-use payload::{Event, Payload, PayloadConfig, Transmit, YIELD_S};
+use payload::{Event, Payload, PayloadConfig, STUCK_AFTER_S, Transmit, YIELD_S};
 use proto::gcs_to_uav::{Command, GcsCommand, Target};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
@@ -13,100 +18,141 @@ use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
 const ID: u32 = 5;
 const T: f64 = 0.1;
 const GOAL: [f64; 2] = [40.0, 0.0];
-/// Where the neighbour waits, 18 m from the holder's goal; its waypoint is 2 m from that goal.
-const WAITING: [f64; 2] = [58.0, 0.0];
 
-fn waiting_neighbour(t_s: f64, arrived: bool) -> Heartbeat {
+/// The scripted neighbour (id 9), standing at `at`.
+fn neighbour(t_s: f64, at: [f64; 2], cost: f32, status: u32) -> Heartbeat {
     Heartbeat {
         entries: vec![Entry {
             id: 9,
             valency: 0,
             total_known: 1,
-            position: [WAITING[0], WAITING[1], 20.0],
+            position: [at[0], at[1], 20.0],
             velocity: [0.0; 3],
             gps_time_s: t_s,
             mode: UavMode::Mission,
             replacement_id: 0,
             target_id: 1,
             want_target_id: 1,
-            cost: if arrived { 2.0 } else { 16.0 },
-            status: if arrived { status::ARRIVED } else { 0 },
+            cost,
+            status,
             priority: 2,
         }],
     }
 }
 
-#[test]
-fn a_holder_steps_aside_for_a_neighbour_that_needs_its_spot_and_comes_back() {
-    let mut uav = Payload::new(PayloadConfig::new(ID)).unwrap();
-    let (mut t, mut p, mut v) = (0.0, [0.0_f64; 3], [0.0_f64; 3]);
-    let mut seq = 0;
-    let mut send = |uav: &mut Payload, t: f64, command: Command| {
-        seq += 1;
+/// UAV `ID` on an ideal plant, flying a goto to `GOAL`, with the neighbour heard at 1 Hz.
+struct Flight {
+    uav: Payload,
+    t: f64,
+    p: [f64; 3],
+    v: [f64; 3],
+    seq: u32,
+    next_heartbeat: f64,
+    /// When it first held at its goal.
+    holding_since: Option<f64>,
+}
+
+impl Flight {
+    fn new() -> Self {
+        Self {
+            uav: Payload::new(PayloadConfig::new(ID)).unwrap(),
+            t: 0.0,
+            p: [0.0; 3],
+            v: [0.0; 3],
+            seq: 0,
+            next_heartbeat: 0.0,
+            holding_since: None,
+        }
+    }
+
+    fn send(&mut self, command: Command) {
+        self.seq += 1;
         let c = GcsCommand {
             target: Target::All,
-            command_seq: seq,
+            command_seq: self.seq,
             command,
         };
-        uav.handle_gcs(t, &c);
-    };
-    let from_goal = |p: [f64; 3]| (p[0] - GOAL[0]).hypot(p[1] - GOAL[1]);
-    let mut holding_since = None;
-    let mut made_way = None;
-    let mut farthest_aside_m = 0.0_f64;
-    let mut next_heartbeat = 0.0;
-    while t < 300.0 {
-        uav.handle_state(
-            t,
-            StateSample {
-                t_s: t,
-                position: p,
-                velocity: v,
-            },
-        );
-        match uav.mode() {
-            UavMode::Ground if uav.mission().is_none() => {
-                send(
-                    &mut uav,
-                    t,
-                    Command::Params(common::goto_mission(ID, vec![GOAL])),
-                );
-                send(&mut uav, t, Command::Launch);
+        self.uav.handle_gcs(self.t, &c);
+    }
+
+    fn distance_to_goal_m(&self) -> f64 {
+        (self.p[0] - GOAL[0]).hypot(self.p[1] - GOAL[1])
+    }
+
+    /// One plant step with the neighbour's heartbeat (when it is due and `heard` gives one);
+    /// returns the own heartbeats and events of the step.
+    fn step(&mut self, heard: Option<Heartbeat>) -> (Vec<Heartbeat>, Vec<Event>) {
+        let state = StateSample {
+            t_s: self.t,
+            position: self.p,
+            velocity: self.v,
+        };
+        self.uav.handle_state(self.t, state);
+        match self.uav.mode() {
+            UavMode::Ground if self.uav.mission().is_none() => {
+                self.send(Command::Params(common::goto_mission(ID, vec![GOAL])));
+                self.send(Command::Launch);
             }
-            UavMode::Launch if uav.status().at_altitude => send(&mut uav, t, Command::StartMission),
-            UavMode::Mission if uav.status().patrol_cycles_done >= 1 => {
-                holding_since.get_or_insert(t);
+            UavMode::Launch if self.uav.status().at_altitude => self.send(Command::StartMission),
+            UavMode::Mission if self.uav.status().patrol_cycles_done >= 1 => {
+                self.holding_since.get_or_insert(self.t);
             }
             _ => {}
         }
-        // The neighbour turns up 10 s after the UAV arrived, and arrives 60 s later.
-        let shown_up = holding_since.is_some_and(|h| t >= h + 10.0);
-        let arrived = holding_since.is_some_and(|h| t >= h + 70.0);
-        if shown_up && t >= next_heartbeat {
-            uav.handle_heartbeat(t, 9, &waiting_neighbour(t, arrived));
-            next_heartbeat = t + 1.0;
+        if let Some(h) = heard
+            && self.t >= self.next_heartbeat
+        {
+            self.uav.handle_heartbeat(self.t, 9, &h);
+            self.next_heartbeat = self.t + 1.0;
         }
-        while let Some(tx) = uav.poll_transmit() {
-            if let Transmit::Command(c) = tx {
-                v = c.velocity;
+        let mut sent = Vec::new();
+        while let Some(tx) = self.uav.poll_transmit() {
+            match tx {
+                Transmit::Command(c) => self.v = c.velocity,
+                Transmit::Heartbeat(h) => sent.push(h),
+                _ => {}
             }
         }
-        while let Some(e) = uav.poll_event() {
-            if let Event::MakingWay { for_id, .. } = e {
-                assert_eq!(for_id, 9);
-                made_way.get_or_insert(t);
-            }
-        }
-        if shown_up && !arrived {
-            farthest_aside_m = farthest_aside_m.max(from_goal(p));
-        }
+        let events = std::iter::from_fn(|| self.uav.poll_event()).collect();
         for i in 0..3 {
-            p[i] += T * v[i];
+            self.p[i] += T * self.v[i];
         }
-        p[2] = p[2].max(0.0);
-        t += T;
+        self.p[2] = self.p[2].max(0.0);
+        self.t += T;
+        (sent, events)
     }
-    let holding_since = holding_since.expect("the UAV arrives at its goal");
+}
+
+fn made_way_for_9(events: &[Event]) -> bool {
+    events
+        .iter()
+        .any(|e| matches!(e, Event::MakingWay { for_id: 9, .. }))
+}
+
+#[test]
+fn a_holder_steps_aside_for_a_neighbour_that_needs_its_spot_and_comes_back() {
+    // The neighbour waits 18 m from the holder's goal; its waypoint is 2 m from that goal. It
+    // turns up 10 s after the UAV arrived, and arrives 60 s later.
+    let waiting = [58.0, 0.0];
+    let mut f = Flight::new();
+    let mut made_way = None;
+    let mut farthest_aside_m = 0.0_f64;
+    while f.t < 300.0 {
+        let shown_up = f.holding_since.is_some_and(|h| f.t >= h + 10.0);
+        let arrived = f.holding_since.is_some_and(|h| f.t >= h + 70.0);
+        let heard = shown_up.then(|| match arrived {
+            true => neighbour(f.t, waiting, 2.0, status::ARRIVED),
+            false => neighbour(f.t, waiting, 16.0, 0),
+        });
+        if shown_up && !arrived {
+            farthest_aside_m = farthest_aside_m.max(f.distance_to_goal_m());
+        }
+        let (_, events) = f.step(heard);
+        if made_way_for_9(&events) {
+            made_way.get_or_insert(f.t);
+        }
+    }
+    let holding_since = f.holding_since.expect("the UAV arrives at its goal");
     let made_way = made_way.expect("it makes way");
     assert!(made_way >= holding_since + 10.0 && made_way < holding_since + 15.0);
     assert!(
@@ -114,10 +160,77 @@ fn a_holder_steps_aside_for_a_neighbour_that_needs_its_spot_and_comes_back() {
         "stepped {farthest_aside_m:.1} m aside"
     );
     assert!(
-        t > holding_since + 70.0 + YIELD_S + 30.0,
+        f.t > holding_since + 70.0 + YIELD_S + 30.0,
         "the run saw the return"
     );
     // Back towards its goal (the VO keeps it 18 m from the neighbour now parked there).
-    let back_m = from_goal(p);
+    let back_m = f.distance_to_goal_m();
     assert!(back_m < 10.0, "{back_m:.1} m from its goal at the end");
+}
+
+#[test]
+fn a_holder_opens_the_way_for_a_stuck_neighbour_beside_it_and_comes_back() {
+    // 24 m from the goal, 300 m from its own waypoint, stuck for 60 s after the UAV arrived.
+    let beside = [40.0, 24.0];
+    let mut f = Flight::new();
+    let mut made_way = None;
+    let mut farthest_aside_m = 0.0_f64;
+    while f.t < 300.0 {
+        let shown_up = f.holding_since.is_some_and(|h| f.t >= h + 10.0);
+        let stuck = f.holding_since.is_some_and(|h| f.t < h + 70.0);
+        let heard = shown_up.then(|| match stuck {
+            true => neighbour(f.t, beside, 300.0, status::STUCK),
+            false => neighbour(f.t, beside, 300.0, 0),
+        });
+        if shown_up && stuck {
+            farthest_aside_m = farthest_aside_m.max(f.distance_to_goal_m());
+        }
+        let (_, events) = f.step(heard);
+        if made_way_for_9(&events) {
+            made_way.get_or_insert(f.t);
+        }
+    }
+    let holding_since = f.holding_since.expect("the UAV arrives at its goal");
+    let made_way = made_way.expect("it makes way for the stuck neighbour");
+    assert!(made_way < holding_since + 15.0);
+    // A step of 30 m further from the neighbour than it was (24 m): 30 m from its goal.
+    assert!(
+        (25.0..=35.0).contains(&farthest_aside_m),
+        "stepped {farthest_aside_m:.1} m aside"
+    );
+    let back_m = f.distance_to_goal_m();
+    assert!(back_m < 5.0, "{back_m:.1} m from its goal at the end");
+}
+
+#[test]
+fn a_uav_whose_goal_is_blocked_says_it_is_stuck_until_it_gets_closer() {
+    // A neighbour parked 6 m beyond the goal: the VO keeps the UAV 18 m from it, 12 m short.
+    // After 150 s the neighbour has gone on (heard 500 m away).
+    let parked = [46.0, 0.0];
+    let mut f = Flight::new();
+    let mut stuck_from = None;
+    let mut stuck_until = None;
+    while f.t < 260.0 {
+        let at = if f.t < 150.0 { parked } else { [500.0, 500.0] };
+        let (sent, _) = f.step(Some(neighbour(f.t, at, 0.0, status::ARRIVED)));
+        for h in sent {
+            let own = h.entries.iter().find(|e| e.id == ID).expect("own entry");
+            match (own.status & status::STUCK != 0, stuck_from) {
+                (true, None) => stuck_from = Some(f.t),
+                (false, Some(_)) if stuck_until.is_none() => stuck_until = Some(f.t),
+                _ => {}
+            }
+        }
+    }
+    let from = stuck_from.expect("it says it is stuck");
+    let until = stuck_until.expect("and stops saying so");
+    assert!(
+        from > STUCK_AFTER_S && from < 150.0,
+        "stuck from {from:.1} s"
+    );
+    assert!(
+        (150.0..160.0).contains(&until),
+        "stuck until {until:.1} s, the way opened at 150 s"
+    );
+    assert!(f.holding_since.is_some(), "it reaches its goal");
 }

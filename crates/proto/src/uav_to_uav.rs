@@ -41,6 +41,9 @@ pub mod status {
     /// The UAV has flown its `goto` route and holds at its goal (it makes way for neighbours
     /// that still need to get near it, and no arrived UAV makes way for it).
     pub const ARRIVED: u32 = 1 << 5;
+    /// The UAV, flying its mission, has not got closer to its goal for a while (about 20 s) and
+    /// not since: arrived UAVs near it make way (a line of them can be a wall).
+    pub const STUCK: u32 = 1 << 6;
 }
 
 /// One UAV's state in a heartbeat: every field of the paper's Table 2, plus priority.

@@ -297,6 +297,7 @@ impl Decoder {
                             id,
                             decision: &r.decision,
                             inputs: r.inputs.as_ref(),
+                            route: r.route.as_ref(),
                         },
                     ),
                     Err(e) => tracing::warn!(id, error = %e, "decision trace does not parse"),

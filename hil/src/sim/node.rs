@@ -156,7 +156,10 @@ impl Node {
         while let Some(event) = self.payload.poll_event() {
             match event {
                 Event::Decision {
-                    decision, inputs, ..
+                    decision,
+                    inputs,
+                    route,
+                    ..
                 } => {
                     sink.record(
                         t,
@@ -164,6 +167,7 @@ impl Node {
                             id,
                             decision: &decision,
                             inputs: Some(&inputs),
+                            route: route.as_ref(),
                         },
                     );
                     counts.entry("decision".into()).or_default().sent += 1;

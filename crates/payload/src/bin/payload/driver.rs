@@ -219,11 +219,12 @@ impl Driver {
                     t_s,
                     decision,
                     inputs,
-                    ..
+                    route,
                 } => {
                     let record = avoid::DecisionRecord {
                         decision: *decision,
                         inputs: Some(*inputs),
+                        route,
                     };
                     let trace = proto::uav_to_recorder::DecisionTrace {
                         t_s,
