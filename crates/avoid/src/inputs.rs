@@ -122,6 +122,9 @@ mod tests {
         // A trace without inputs (an older recording) still reads.
         let old = serde_json::to_string(&decision).unwrap();
         let back: DecisionRecord = serde_json::from_str(&old).unwrap();
-        assert_eq!((back.decision, back.inputs, back.route), (decision, None, None));
+        assert_eq!(
+            (back.decision, back.inputs, back.route),
+            (decision, None, None)
+        );
     }
 }

@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use super::evidence::{self, Cause, Context, Evidence};
 use super::timeline::Timeline;
+use super::unfinished::{Unfinished, unfinished};
 use judge::{Judgement, MinSeparation};
 
 /// How the diagnosis looks.
@@ -85,6 +86,8 @@ pub struct Diagnosis {
     pub undecodable: BTreeMap<String, u64>,
     /// Violations, or the closest approaches when there are none (after the pair filter).
     pub encounters: Vec<Encounter>,
+    /// Why UAVs did not finish their missions (`None`: all did).
+    pub unfinished: Option<Unfinished>,
     /// The judge's verdict on the recording: the same as `hil run`'s and `hil sim`'s.
     pub judgement: Judgement,
 }
@@ -150,6 +153,7 @@ pub fn diagnose(
         pair_filter: options.pair,
         undecodable: timeline.undecodable.clone(),
         encounters,
+        unfinished: unfinished(messages, &timeline, &analysis.judgement),
         judgement: analysis.judgement,
     }
 }

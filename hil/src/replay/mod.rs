@@ -14,7 +14,8 @@
 //! ```
 //!
 //! The causes are looked up in the recording alone: [`timeline`] indexes it, [`evidence`] holds
-//! one check per cause, [`diagnose`] runs them for each encounter, [`print`] writes the text.
+//! one check per cause, [`diagnose`] runs them for each encounter, [`print`] writes the text;
+//! [`unfinished`] says why missions did not finish (who was stuck, where, held by what).
 //!
 //! With `--verify`, every recorded decision is also made again from its recorded inputs and
 //! compared ([`verify`]).
@@ -26,6 +27,7 @@ pub mod diagnose;
 pub mod evidence;
 pub mod print;
 pub mod timeline;
+pub mod unfinished;
 pub mod verify;
 
 #[cfg(test)]

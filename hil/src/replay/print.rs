@@ -246,5 +246,8 @@ pub fn render(d: &Diagnosis) -> String {
             let _ = writeln!(s, "  - {}", c.text);
         }
     }
+    if let Some(u) = &d.unfinished {
+        s += &u.render();
+    }
     s
 }

@@ -357,3 +357,53 @@ fn without_a_violation_the_closest_approaches_are_listed() {
     assert!((e.min_distance_m - 40.0).abs() < 1e-9 && (e.t_min_s - 10.0).abs() < 1e-9);
     assert_eq!(kinds(&d, 1), ["nominal"]);
 }
+
+#[test]
+fn a_stuck_uav_is_named_with_where_and_what_held_it_when_missions_do_not_finish() {
+    let mut messages = recording(GOOD);
+    // UAV 1 says stuck from 5 s to 15 s; UAV 2 holds at its goal.
+    for m in messages.iter_mut() {
+        let t = m.log_time_ns as f64 * 1e-9;
+        if m.topic == "/uav/1/decision" {
+            let mut d: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            d["route"] = serde_json::json!({
+                "waypoint": [50.0, 0.0], "remaining_m": 40.0, "stalled_s": 0.0,
+                "stuck": (5.0..15.0).contains(&t),
+            });
+            m.data = serde_json::to_vec(&d).unwrap();
+        }
+        if m.topic == "/uav/2/heartbeat" {
+            let mut h: Heartbeat = serde_json::from_slice(&m.data).unwrap();
+            h.entries[0].status = proto::uav_to_uav::status::ARRIVED;
+            m.data = serde_json::to_vec(&h).unwrap();
+        }
+    }
+    let scenario = scenario::parse("unit", SCENARIO).unwrap();
+    let d = diagnose(&messages, &scenario, None, &Options::default());
+    let u = d.unfinished.as_ref().expect("the missions did not finish");
+    assert_eq!(u.uavs.len(), 2, "{u:?}");
+    assert!(u.routes_recorded);
+    assert_eq!(u.stuck.len(), 1, "{u:?}");
+    let spell = &u.stuck[0];
+    assert_eq!(spell.uav, 1);
+    assert!((spell.from_s - 5.0).abs() < 1e-6 && (spell.to_s - 15.0).abs() < 1e-6);
+    assert!(!spell.open_at_end);
+    assert_eq!(spell.at, Some([-25.0, 0.0]));
+    let held = &spell.held_by[0];
+    assert_eq!(
+        (held.neighbour, held.holding, held.decisions),
+        (Some(2), true, 5)
+    );
+    let text = super::print::render(&d);
+    assert!(
+        text.contains("stuck: 1 made no progress to its goal from 5.0 s until 15.0 s")
+            && text.contains("UAV 2 (holding at its goal) in 5 decisions"),
+        "{text}"
+    );
+
+    // A recording without the route layer's state says it cannot tell.
+    let d = run_diagnosis(GOOD);
+    let u = d.unfinished.as_ref().expect("the missions did not finish");
+    assert!(!u.routes_recorded && u.stuck.is_empty());
+    assert!(super::print::render(&d).contains("who was stuck cannot be told"));
+}

@@ -2,11 +2,20 @@
 
 use std::collections::BTreeMap;
 
-use avoid::Decision;
+use avoid::{Decision, RouteState};
 use proto::air_to_recorder::AirReport;
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::Heartbeat;
 use record::RecordedMessage;
+
+/// The parts of a recorded decision the replay reads (the inputs are for `--verify`).
+#[derive(serde::Deserialize)]
+struct DecisionMessage {
+    #[serde(flatten)]
+    decision: Decision,
+    #[serde(default)]
+    route: Option<RouteState>,
+}
 
 /// Per UAV and per kind, the recorded messages in time order (seconds of sim time).
 #[derive(Debug, Default)]
@@ -20,6 +29,9 @@ pub struct Timeline {
     pub heartbeats: BTreeMap<u32, Vec<(f64, Heartbeat)>>,
     /// Avoidance decisions (`/uav/<id>/decision`).
     pub decisions: BTreeMap<u32, Vec<(f64, Decision)>>,
+    /// The route layer's state recorded with a decision (`route` of `/uav/<id>/decision`;
+    /// recordings made before it was recorded have none).
+    pub routes: BTreeMap<u32, Vec<(f64, RouteState)>>,
     /// Times of status reports (`/uav/<id>/status`).
     pub status_times: BTreeMap<u32, Vec<f64>>,
     /// The air's fate of every heartbeat copy (`/air/delivery`).
@@ -60,8 +72,13 @@ impl Timeline {
                     .map(|h| t.heartbeats.entry(id).or_default().push((at, h)))
                     .is_ok()
             } else if m.topic.ends_with("/decision") {
-                m.json()
-                    .map(|d| t.decisions.entry(id).or_default().push((at, d)))
+                m.json::<DecisionMessage>()
+                    .map(|d| {
+                        t.decisions.entry(id).or_default().push((at, d.decision));
+                        if let Some(r) = d.route {
+                            t.routes.entry(id).or_default().push((at, r));
+                        }
+                    })
                     .is_ok()
             } else if m.topic.ends_with("/status") {
                 t.status_times.entry(id).or_default().push(at);
@@ -88,6 +105,9 @@ impl Timeline {
             v.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
         for v in t.decisions.values_mut() {
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        for v in t.routes.values_mut() {
             v.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
         for v in t.status_times.values_mut() {
