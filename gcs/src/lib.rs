@@ -18,4 +18,4 @@ pub use crate::missions::{ACK_TIMEOUT_S, LOST_AFTER_S, missions, recovers, timel
 pub const GCS_ID: u32 = 0xFFFF_FF00;
 pub use crate::driver::Args;
 pub use crate::manual::parse as parse_manual;
-pub use crate::timeline::{GcsEvent, Phase, Timeline, TimelineConfig};
+pub use crate::timeline::{GcsEvent, LANDED_SETTLE_S, Phase, Timeline, TimelineConfig};

@@ -7,6 +7,11 @@ use proto::gcs_to_uav::{Command, GcsCommand, MissionParams, Target};
 use proto::uav_to_gcs::UavStatus;
 use proto::uav_to_uav::UavMode;
 
+/// How long every UAV must have reported `Landed` before the timeline is done (s). A payload
+/// says Landed from its own height estimate (GPS, noisy), possibly a few decimetres up, and then
+/// presses down; the run ends on the ground, where the judge looks, not above it.
+pub const LANDED_SETTLE_S: f64 = 3.0;
+
 /// When the timeline moves on from one phase to the next (sim seconds).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TimelineConfig {
@@ -117,6 +122,8 @@ pub struct Timeline {
     /// A resumed timeline listens before it commands (see [`Timeline::resume`]); the time it
     /// first heard a UAV.
     listening: Option<Option<f64>>,
+    /// Since when every UAV has been landed or lost (see [`LANDED_SETTLE_S`]).
+    all_landed_since_s: Option<f64>,
 }
 
 impl Timeline {
@@ -141,6 +148,7 @@ impl Timeline {
             outbox: VecDeque::new(),
             events: VecDeque::new(),
             listening: None,
+            all_landed_since_s: None,
         }
     }
 
@@ -341,7 +349,7 @@ impl Timeline {
         loop {
             let next = match self.phase {
                 Phase::Done => None,
-                Phase::Land => self.all_landed_or_lost().then_some(Phase::Done),
+                Phase::Land => self.settled_on_the_ground(now_s).then_some(Phase::Done),
                 phase => {
                     let known = self.uavs.values().filter(|v| !v.lost).count();
                     let all = known > 0
@@ -366,6 +374,16 @@ impl Timeline {
             });
         }
         self.choose_command(now_s);
+    }
+
+    /// Every UAV landed or lost, for [`LANDED_SETTLE_S`] now.
+    fn settled_on_the_ground(&mut self, now_s: f64) -> bool {
+        if !self.all_landed_or_lost() {
+            self.all_landed_since_s = None;
+            return false;
+        }
+        let since = *self.all_landed_since_s.get_or_insert(now_s);
+        now_s - since >= LANDED_SETTLE_S
     }
 
     fn all_landed_or_lost(&self) -> bool {

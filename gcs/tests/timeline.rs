@@ -100,8 +100,14 @@ fn the_timeline_runs_launch_mission_recover_in_order_on_conditions() {
     assert!(sent(&mut t).contains(&(Target::All, Command::Recover)));
     report(&mut t, 201.0, status(UavMode::Recover, 3, true, 2));
     report(&mut t, 260.0, status(UavMode::Landed, 3, false, 2));
-    assert_eq!(t.phase(), Phase::Done);
     assert!(t.all_landed());
+    assert_eq!(t.phase(), Phase::Land, "settles on the ground first");
+    report(
+        &mut t,
+        260.0 + gcs::LANDED_SETTLE_S,
+        status(UavMode::Landed, 3, false, 2),
+    );
+    assert_eq!(t.phase(), Phase::Done);
 }
 
 #[test]

@@ -135,7 +135,7 @@ pub(crate) fn gather_neighbours(
             continue;
         }
         let pos = nb.position + nb.velocity * nb.age_s.max(0.0);
-        if (pos.z - own.position.z).abs() > rp.height {
+        if !within_height_gate(nb.position.z, pos.z, own.position.z, rp.height) {
             continue;
         }
         let d = pos.truncate() - own.position.truncate();
@@ -380,4 +380,23 @@ pub(crate) fn phys_time(a: &Active, v: DVec2, ctx: &Ctx<'_>) -> f64 {
         Phys::Disc { c, r } => disc_time(c, v, r),
         Phys::Piece(k) => piece_time(&ctx.obstacles.pieces[k as usize], ctx.own, v),
     }
+}
+
+/// Step 1's vertical gate: the neighbour counts when its height, anywhere between the reported
+/// and the extrapolated one, is within `gate_m` of the own height. A UAV descending or climbing
+/// beside us is not dropped because its last vertical rate, extrapolated, carries it out.
+fn within_height_gate(reported_z: f64, extrapolated_z: f64, own_z: f64, gate_m: f64) -> bool {
+    let (lo, hi) = if reported_z <= extrapolated_z {
+        (reported_z, extrapolated_z)
+    } else {
+        (extrapolated_z, reported_z)
+    };
+    let dz = if own_z < lo {
+        lo - own_z
+    } else if own_z > hi {
+        own_z - hi
+    } else {
+        0.0
+    };
+    dz <= gate_m
 }

@@ -33,7 +33,9 @@
 //!
 //! 1. **3-D gate** (Step 1, Figure 5): a neighbour, extrapolated by `velocity * age_s`, counts
 //!    when its horizontal distance is at most `max_range_m` (rang1) and its height difference at
-//!    most `max_height_diff_m` (rang2). Everything after this is horizontal; the vertical
+//!    most `max_height_diff_m` (rang2) plus `margin_m`, its height taken anywhere between the
+//!    reported and the extrapolated one (the judge counts pairs within rang2 of true heights;
+//!    the margin keeps an estimate's error from dropping one). Everything after this is horizontal; the vertical
 //!    command is the desired `z`, decoupled as in section 3.3. A neighbour with non-finite data
 //!    or a negative radius is ignored and counted (`Decision::neighbours_ignored`).
 //! 2. **Separation** (Step 2): a neighbour closer than the safe distance `r_A + r_B` (the two

@@ -40,7 +40,9 @@ pub struct Params {
     pub command_period_s: f64,
     /// `rang1`: horizontal range within which neighbours are considered (Step 1).
     pub max_range_m: f64,
-    /// `rang2`: height difference within which neighbours are considered (Step 1).
+    /// `rang2`: height difference within which two UAVs count as a pair (Step 1; the judge's
+    /// vertical gate). The avoidance considers neighbours up to this plus `margin_m`
+    /// ([`Params::height_gate_m`]).
     pub max_height_diff_m: f64,
     /// `τ` of section 3.3.2: a velocity towards a static obstacle is allowed when it takes longer
     /// than this to reach the expanded obstacle, so that a UAV can approach a target close to an
@@ -157,6 +159,14 @@ impl Params {
         Ok(self)
     }
 
+    /// The height difference within which a neighbour is considered: `max_height_diff_m`
+    /// (rang2, the judge's vertical gate) plus `margin_m`, so that the error of a neighbour's
+    /// estimated height does not drop a pair the judge counts.
+    pub fn height_gate_m(&self) -> f64 {
+        let d = Params::default();
+        nonneg(self.max_height_diff_m, d.max_height_diff_m) + nonneg(self.margin_m, d.margin_m)
+    }
+
     /// The parameters `decide` actually uses: every invalid field is replaced by its default,
     /// so that `decide` stays total even when handed unvalidated parameters.
     pub(crate) fn resolve(&self) -> Resolved {
@@ -168,7 +178,6 @@ impl Params {
                 dv
             }
         };
-        let nonneg = |v: f64, dv: f64| if v.is_finite() && v >= 0.0 { v } else { dv };
         let vmax = pos(self.max_speed_mps, d.max_speed_mps, false);
         let accel = pos(self.max_accel_mps2, d.max_accel_mps2, true);
         let period = pos(self.command_period_s, d.command_period_s, false);
@@ -179,7 +188,7 @@ impl Params {
             dv: accel * period,
             period,
             range_sq: range * range,
-            height: nonneg(self.max_height_diff_m, d.max_height_diff_m),
+            height: self.height_gate_m(),
             variant: self.variant,
             side_rule: self.pass_on_right,
             separation: nonneg(self.separation_speed_mps, d.separation_speed_mps).min(vmax),
@@ -187,6 +196,11 @@ impl Params {
             obstacle_range: nonneg(self.obstacle_range_m, d.obstacle_range_m),
         }
     }
+}
+
+/// `v` if it is a usable non-negative value, else the default `dv`.
+fn nonneg(v: f64, dv: f64) -> f64 {
+    if v.is_finite() && v >= 0.0 { v } else { dv }
 }
 
 /// Sanitised parameters used inside one decision.
@@ -199,6 +213,7 @@ pub(crate) struct Resolved {
     /// The command period (s).
     pub period: f64,
     pub range_sq: f64,
+    /// [`Params::height_gate_m`].
     pub height: f64,
     pub variant: Variant,
     pub side_rule: bool,

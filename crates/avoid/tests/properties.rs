@@ -116,9 +116,43 @@ fn vertical_command_is_decoupled_and_height_gate_applies() {
     let d = decide(&p, &a, DVec3::new(5.0, 0.0, 1.5), &[b], &Obstacles::empty());
     assert_eq!(d.chosen.z, 1.5);
     assert_eq!(d.neighbours_in_range, 1);
-    b.position.z += 10.5;
+    // Above rang2 but within its planning margin: still considered.
+    b.position.z += 12.5;
+    let d = decide(&p, &a, DVec3::new(5.0, 0.0, 1.5), &[b], &Obstacles::empty());
+    assert_eq!(d.neighbours_in_range, 1);
+    b.position.z += 1.0;
     let d = decide(&p, &a, DVec3::new(5.0, 0.0, 1.5), &[b], &Obstacles::empty());
     assert_eq!(d.mode, DecisionMode::Free);
+    assert_eq!(d.neighbours_in_range, 0);
+}
+
+#[test]
+fn a_descending_neighbour_is_not_gated_out_by_its_extrapolated_height() {
+    let p = Params::default();
+    let a = agent(1, 0.0, 0.0, 5.0, 0.0);
+    // Reported 9 m below, 2 s ago, descending at 2 m/s: extrapolated 13 m below, but the judge
+    // counts the pair on its true height, which may well still be within rang2.
+    let b = Neighbour {
+        age_s: 2.0,
+        position: DVec3::new(40.0, 0.0, 41.0),
+        velocity: DVec3::new(-5.0, 0.0, -2.0),
+        ..nb(2, 0.0, 0.0, 0.0, 0.0)
+    };
+    let d = decide(&p, &a, DVec3::new(5.0, 0.0, 0.0), &[b], &Obstacles::empty());
+    assert_eq!(d.neighbours_in_range, 1);
+    // Reported 14 m above and climbing: out, wherever in between it is.
+    let up = Neighbour {
+        position: DVec3::new(40.0, 0.0, 64.0),
+        velocity: DVec3::new(-5.0, 0.0, 1.0),
+        ..b
+    };
+    let d = decide(
+        &p,
+        &a,
+        DVec3::new(5.0, 0.0, 0.0),
+        &[up],
+        &Obstacles::empty(),
+    );
     assert_eq!(d.neighbours_in_range, 0);
 }
 

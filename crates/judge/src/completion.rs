@@ -39,8 +39,8 @@ pub struct UavVerdict {
     pub lost: bool,
     /// Why it did not finish (`None` when it did).
     pub reason: Option<String>,
-    /// The reason's class, for counting: `never_heard`, `lost`, `failsafe`, `landed_off_pad`,
-    /// `flew_away`, `stalled`, `still_flying` or [`PAYLOAD_CRASHED`].
+    /// The reason's class, for counting: `never_heard`, `lost`, `failsafe`, `landed_in_the_air`,
+    /// `landed_off_pad`, `flew_away`, `stalled`, `still_flying` or [`PAYLOAD_CRASHED`].
     pub reason_class: Option<String>,
 }
 
@@ -193,6 +193,12 @@ impl UavProgress {
             )
         } else if let Some(t) = self.failsafe_since {
             ("failsafe", format!("in failsafe since t = {t:.1} s"))
+        } else if mode == Some(UavMode::Landed) && from_launch <= config.landing_tolerance_m {
+            let text = format!(
+                "said Landed, but was still {:.2} m above the ground at the end (on the ground: at most {:.2} m)",
+                p[2], config.ground_height_m
+            );
+            ("landed_in_the_air", text)
         } else if mode == Some(UavMode::Landed) {
             let text = format!(
                 "landed {from_launch:.1} m from its launch point (tolerance {:.1} m)",

@@ -388,6 +388,29 @@ mod stop_tests {
     }
 
     #[test]
+    fn a_uav_that_says_landed_above_the_ground_has_not_landed() {
+        let mut config = JudgeConfig::new(15.0, 10.0, 0.2);
+        config.recovers = true;
+        config.uavs = vec![config::UavPlan {
+            id: 1,
+            launch: [0.0, 0.0],
+            reach_m: 100.0,
+        }];
+        let judge_at = |z: f64| {
+            let mut j = Judge::new(config.clone());
+            j.truth_sample(10.0, 1, [0.3, 0.0, z]);
+            j.status(10.0, 1, &landed());
+            j.finish(10.0).uavs.remove(0)
+        };
+        let down = judge_at(0.1);
+        assert!(down.completed && down.landed, "{down:?}");
+        let up = judge_at(0.29);
+        assert!(!up.completed, "{up:?}");
+        assert_eq!(up.reason_class.as_deref(), Some("landed_in_the_air"));
+        assert!(up.reason.unwrap().contains("0.29 m above the ground"));
+    }
+
+    #[test]
     fn a_silent_gcs_after_everyone_landed_is_the_end_of_the_run() {
         let after = judge_with(80.0, 70.0);
         assert!(

@@ -24,6 +24,6 @@ pub use crate::recorder_link::{
 };
 pub use crate::reject_tally::{REJECT_LOG_EVERY, RejectTally};
 pub use crate::udp::{
-    MAX_DATAGRAM, RECEIVE_QUEUE, multicast_receiver, multicast_sender, receive_queue,
+    MAX_UDP_PAYLOAD, RECEIVE_QUEUE, multicast_receiver, multicast_sender, receive_queue,
     spawn_receiver, unicast,
 };

@@ -5,8 +5,11 @@ use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 
 use socket2::{Domain, Protocol, SockAddr, Socket, Type};
 
-/// Largest datagram any swarm-hil process sends or accepts (a UDP payload over IPv4).
-pub const MAX_DATAGRAM: usize = 65_507;
+/// Largest UDP payload over IPv4: the size of every receive buffer. A swarm message is at most
+/// [`proto::MAX_DATAGRAM`] (smaller), so a longer datagram arrives whole and is rejected as too
+/// big by the decoder instead of being silently truncated to a valid-looking prefix.
+pub const MAX_UDP_PAYLOAD: usize = 65_507;
+const _: () = assert!(proto::MAX_DATAGRAM < MAX_UDP_PAYLOAD);
 
 /// Receive buffers are large so a burst (a heartbeat to every UAV at once) is not dropped.
 const RECV_BUFFER: usize = 4 << 20;
@@ -73,7 +76,7 @@ pub fn spawn_receiver<T: Send + 'static>(
     std::thread::Builder::new()
         .name(name.to_string())
         .spawn(move || {
-            let mut buf = vec![0u8; MAX_DATAGRAM];
+            let mut buf = vec![0u8; MAX_UDP_PAYLOAD];
             while let Ok((n, src)) = socket.recv_from(&mut buf) {
                 match tx.try_send(wrap(buf[..n].to_vec(), src)) {
                     Ok(()) => {}

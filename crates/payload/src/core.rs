@@ -673,7 +673,11 @@ impl Payload {
                 remaining_m: s.remaining_m,
                 stalled_s: s.stalled_s,
                 stuck: s.stuck,
-                making_way_for: self.make_way.for_id(),
+                // Making way is a Mission behaviour; its state outlives the mode.
+                making_way_for: self
+                    .make_way
+                    .for_id()
+                    .filter(|_| self.mode == UavMode::Mission),
             }),
         });
         Wanted::Ground(chosen)

@@ -234,3 +234,42 @@ fn a_uav_whose_goal_is_blocked_says_it_is_stuck_until_it_gets_closer() {
     );
     assert!(f.holding_since.is_some(), "it reaches its goal");
 }
+
+#[test]
+fn the_route_state_says_making_way_only_while_in_mission() {
+    // Stuck beside the holder for the whole flight; the GCS recovers the holder while aside.
+    let beside = [40.0, 24.0];
+    let mut f = Flight::new();
+    let making_way_for = |events: &[Event]| -> Vec<Option<u32>> {
+        events
+            .iter()
+            .filter_map(|e| match e {
+                Event::Decision { route: Some(r), .. } => Some(r.making_way_for),
+                _ => None,
+            })
+            .collect()
+    };
+    let (mut in_mission, mut in_recover) = (Vec::new(), Vec::new());
+    let mut recovered = false;
+    while f.t < 200.0 {
+        let shown_up = f.holding_since.is_some_and(|h| f.t >= h + 10.0);
+        let heard = shown_up.then(|| neighbour(f.t, beside, 300.0, status::STUCK));
+        if !recovered && f.holding_since.is_some_and(|h| f.t >= h + 40.0) {
+            f.send(Command::Recover);
+            recovered = true;
+        }
+        let (_, events) = f.step(heard);
+        match f.uav.mode() {
+            UavMode::Mission => in_mission.extend(making_way_for(&events)),
+            UavMode::Recover => in_recover.extend(making_way_for(&events)),
+            _ => {}
+        }
+    }
+    assert!(recovered, "the UAV arrives at its goal");
+    assert!(in_mission.contains(&Some(9)), "it makes way in Mission");
+    assert!(
+        !in_recover.is_empty(),
+        "decisions in Recover carry route state"
+    );
+    assert!(in_recover.iter().all(Option::is_none), "{in_recover:?}");
+}

@@ -27,7 +27,7 @@ pub struct RunRecord {
     /// UAVs that finished their mission.
     pub completed: u32,
     /// UAVs that did not finish, by reason class (`stalled`, `lost`, `failsafe`,
-    /// `still_flying`, `landed_off_pad`, `never_heard`).
+    /// `still_flying`, `landed_off_pad`, `landed_in_the_air`, `never_heard`).
     pub incomplete: BTreeMap<String, u32>,
     /// Separation violations (pair encounters below the safe distance).
     pub violations: u32,

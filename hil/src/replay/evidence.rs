@@ -118,8 +118,8 @@ pub enum Evidence {
         height_diff_m: Option<f64>,
         /// The gate's range rang1 (m).
         max_range_m: f64,
-        /// The gate's height difference rang2 (m).
-        max_height_diff_m: f64,
+        /// The avoidance's vertical gate: rang2 plus the planning margin (m).
+        height_gate_m: f64,
         /// Why, as far as the recording tells.
         why: Unconsidered,
     },
@@ -328,7 +328,7 @@ pub fn not_considered(cx: &Context<'_>, a: u32, b: u32) -> Option<Evidence> {
             let k = extrapolate(&e, cx.at_s);
             let h = (k[0] - sa.position[0]).hypot(k[1] - sa.position[1]);
             let dz = (e.position[2] - sa.position[2]).abs();
-            if h > p.max_range_m || dz > p.max_height_diff_m {
+            if h > p.max_range_m || dz > gate_height_m(p) {
                 Unconsidered::OutOfGate
             } else {
                 Unconsidered::NoConflictSeen
@@ -352,7 +352,7 @@ pub fn not_considered(cx: &Context<'_>, a: u32, b: u32) -> Option<Evidence> {
         horizontal_m,
         height_diff_m,
         max_range_m: p.max_range_m,
-        max_height_diff_m: p.max_height_diff_m,
+        height_gate_m: gate_height_m(p),
         why,
     })
 }
@@ -502,4 +502,14 @@ fn side_name(s: Side) -> &'static str {
         Side::Inside => "inside",
         Side::Apart => "apart",
     }
+}
+
+/// The avoidance's vertical gate for the scenario's parameters (rang2 plus the planning margin).
+fn gate_height_m(p: &scenario::Params) -> f64 {
+    avoid::Params {
+        max_height_diff_m: p.max_height_diff_m,
+        margin_m: p.margin_m,
+        ..avoid::Params::default()
+    }
+    .height_gate_m()
 }

@@ -74,7 +74,7 @@ pub fn cause_text(uav: u32, other: u32, e: &Evidence) -> String {
             horizontal_m,
             height_diff_m,
             max_range_m,
-            max_height_diff_m,
+            height_gate_m,
             why,
         } => {
             let mut s = format!(
@@ -85,9 +85,9 @@ pub fn cause_text(uav: u32, other: u32, e: &Evidence) -> String {
                 let _ = write!(
                     s,
                     "; {other} was {h:.1} m away horizontally (range {max_range_m:.0} m) and {dz:.1} m \
-                     higher or lower (gate {max_height_diff_m:.0} m)"
+                     higher or lower (gate {height_gate_m:.0} m)"
                 );
-                if *h > *max_range_m || *dz > *max_height_diff_m {
+                if *h > *max_range_m || *dz > *height_gate_m {
                     s += ", outside the 3-D gate";
                 }
             }

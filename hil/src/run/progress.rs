@@ -45,7 +45,7 @@ impl Progress {
             uavs: BTreeMap::new(),
             t_s: 0.0,
             min_separation: None,
-            buf: vec![0; net::MAX_DATAGRAM],
+            buf: vec![0; net::MAX_UDP_PAYLOAD],
             verifier: Verifier::new(key, Default::default()),
         }
     }

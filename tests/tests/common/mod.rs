@@ -387,7 +387,7 @@ impl Uplink {
             .expect("non-blocking uplink socket");
         Self {
             socket,
-            buf: vec![0; net::MAX_DATAGRAM],
+            buf: vec![0; net::MAX_UDP_PAYLOAD],
             statuses: BTreeMap::new(),
             entries: BTreeMap::new(),
             t_s: 0.0,

@@ -34,7 +34,7 @@ pub struct LinkCounters {
     pub written: u64,
     /// Dropped because the queue was full (the recorder was slow or absent for long).
     pub dropped_queue_full: u64,
-    /// Dropped because they exceed `MAX_DATAGRAM`.
+    /// Dropped because they exceed `MAX_UDP_PAYLOAD`.
     pub dropped_oversize: u64,
     /// Connections made after the first (the recorder went away and came back).
     pub reconnects: u64,
@@ -113,7 +113,7 @@ impl RecorderLink {
     pub fn send(&self, datagram: &[u8]) {
         let c = &self.shared.counts;
         c.given.fetch_add(1, Ordering::Relaxed);
-        if datagram.len() > crate::MAX_DATAGRAM {
+        if datagram.len() > crate::MAX_UDP_PAYLOAD {
             c.dropped_oversize.fetch_add(1, Ordering::Relaxed);
             return;
         }

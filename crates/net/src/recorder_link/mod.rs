@@ -3,7 +3,7 @@
 //! signed datagrams as frames, so the recorder still verifies each one with the swarm key.
 //!
 //! A frame is `u32` body length (little endian), `u8` type, body. A data frame's body is one
-//! datagram (at most [`MAX_DATAGRAM`](crate::MAX_DATAGRAM) bytes); the end frame's body is
+//! datagram (at most [`MAX_UDP_PAYLOAD`](crate::MAX_UDP_PAYLOAD) bytes); the end frame's body is
 //! `given: u64, dropped: u64` (little endian): how many datagrams the link was given and how
 //! many it dropped, so the recorder can say exactly what is missing. The other direction carries
 //! only the recorder's acknowledgements (see [`acks`]).
@@ -90,7 +90,7 @@ pub(crate) fn read_frame(r: &mut impl Read) -> Result<Option<Frame>, FrameError>
     }
     let len = u32::from_le_bytes([head[0], head[1], head[2], head[3]]);
     // Checked before allocating: a hostile length must not make us reserve 4 GB.
-    if len as usize > crate::MAX_DATAGRAM {
+    if len as usize > crate::MAX_UDP_PAYLOAD {
         return Err(FrameError::Oversize(len));
     }
     match head[4] {

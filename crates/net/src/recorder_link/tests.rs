@@ -111,7 +111,7 @@ fn a_full_queue_drops_and_counts_and_the_end_frame_says_so() {
     for i in 0..10 {
         link.send(&datagram(i));
     }
-    link.send(&vec![0u8; crate::MAX_DATAGRAM + 1]);
+    link.send(&vec![0u8; crate::MAX_UDP_PAYLOAD + 1]);
     let c = link.counters();
     assert_eq!(
         (c.given, c.dropped_queue_full, c.dropped_oversize),
@@ -181,7 +181,7 @@ fn hostile_peers_end_only_their_own_connection() {
     let (addr, rx) = listen();
     let hostile: [&[u8]; 5] = [
         &[0xFF, 0xFF, 0xFF, 0xFF, 0], // a 4 GB length
-        &[0x00, 0x00, 0x01, 0x00, 0], // 65 536 bytes: over MAX_DATAGRAM
+        &[0x00, 0x00, 0x01, 0x00, 0], // 65 536 bytes: over MAX_UDP_PAYLOAD
         &[3, 0, 0, 0, 9, 1, 2, 3],    // unknown type
         &[2, 0, 0, 0, 1, 1, 2],       // an end frame of the wrong size
         &[10, 0, 0, 0, 0, 1, 2, 3],   // cut in the middle of a frame
