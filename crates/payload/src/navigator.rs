@@ -127,7 +127,7 @@ impl Navigator {
         {
             self.stuck_at_m = None;
         }
-        if position.distance(goal) <= arrival_m {
+        if to_goal_m <= arrival_m {
             progress.restart(now_s, remaining);
         } else if progress.update(now_s, remaining) {
             self.times_stuck += 1;

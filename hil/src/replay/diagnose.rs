@@ -153,7 +153,7 @@ pub fn diagnose(
         pair_filter: options.pair,
         undecodable: timeline.undecodable.clone(),
         encounters,
-        unfinished: unfinished(messages, &timeline, &analysis.judgement),
+        unfinished: unfinished(&timeline, &analysis.judgement),
         judgement: analysis.judgement,
     }
 }

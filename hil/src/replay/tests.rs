@@ -391,8 +391,14 @@ fn a_stuck_uav_is_named_with_where_and_what_held_it_when_missions_do_not_finish(
     assert_eq!(spell.at, Some([-25.0, 0.0]));
     let held = &spell.held_by[0];
     assert_eq!(
-        (held.neighbour, held.holding, held.decisions),
-        (Some(2), true, 5)
+        (held.by, held.decisions),
+        (
+            super::unfinished::HeldBy::Neighbour {
+                id: 2,
+                holding: true
+            },
+            5
+        )
     );
     let text = super::print::render(&d);
     assert!(

@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 
 use avoid::{Decision, RouteState};
 use proto::air_to_recorder::AirReport;
+use proto::gcs_to_uav::{Command, GcsCommand};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::Heartbeat;
 use record::RecordedMessage;
@@ -38,6 +39,8 @@ pub struct Timeline {
     pub air: Vec<AirReport>,
     /// Messages whose JSON did not decode (a damaged or foreign recording), by topic.
     pub undecodable: BTreeMap<String, u64>,
+    /// When the GCS first sent Recover (`/gcs/command`), if it did.
+    pub recover_at_s: Option<f64>,
     /// Log time of the last message (s).
     pub end_s: f64,
 }
@@ -52,6 +55,16 @@ impl Timeline {
             if m.topic == record::topics::AIR_DELIVERY {
                 match m.json::<AirReport>() {
                     Ok(r) => t.air.push(r),
+                    Err(_) => t.bad(&m.topic),
+                }
+                continue;
+            }
+            if m.topic == record::topics::GCS_COMMAND {
+                match m.json::<GcsCommand>() {
+                    Ok(c) if matches!(c.command, Command::Recover) => {
+                        t.recover_at_s = Some(t.recover_at_s.map_or(at, |r: f64| r.min(at)));
+                    }
+                    Ok(_) => {}
                     Err(_) => t.bad(&m.topic),
                 }
                 continue;

@@ -9,9 +9,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 use avoid::Source;
-use proto::gcs_to_uav::{Command, GcsCommand};
 use proto::uav_to_uav::status;
-use record::RecordedMessage;
 use serde::Serialize;
 
 use super::timeline::Timeline;
@@ -57,23 +55,33 @@ pub struct StuckSpell {
 /// A neighbour or an obstacle whose constraint bound a stuck UAV's decisions.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Holder {
-    /// The neighbour's id, or `None` for an obstacle.
-    pub neighbour: Option<u32>,
-    /// The obstacle's index in the scenario, for an obstacle.
-    pub obstacle: Option<u32>,
+    /// What it was.
+    pub by: HeldBy,
     /// Decisions of the spell it bound.
     pub decisions: usize,
-    /// The neighbour was holding at the goal of its finished `goto` (its heartbeat said
-    /// arrived) in the middle of the spell.
-    pub holding: bool,
+}
+
+/// The source of a binding constraint, as the unfinished section tells it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeldBy {
+    /// A neighbour.
+    Neighbour {
+        /// Its id.
+        id: u32,
+        /// It was holding at the goal of its finished `goto` (its heartbeat said arrived) in
+        /// the middle of the spell.
+        holding: bool,
+    },
+    /// An obstacle.
+    Obstacle {
+        /// Its index in the scenario.
+        index: u32,
+    },
 }
 
 /// `None` when every UAV finished (or did not only because its payload crashed as scripted).
-pub fn unfinished(
-    messages: &[RecordedMessage],
-    t: &Timeline,
-    judgement: &judge::Judgement,
-) -> Option<Unfinished> {
+pub fn unfinished(t: &Timeline, judgement: &judge::Judgement) -> Option<Unfinished> {
     let uavs: Vec<(u32, String)> = judgement
         .uavs
         .iter()
@@ -88,25 +96,13 @@ pub fn unfinished(
     stuck.truncate(SPELLS_LISTED);
     Some(Unfinished {
         uavs,
-        recover_at_s: recover_at(messages),
+        recover_at_s: t.recover_at_s,
         stuck,
         routes_recorded: !t.routes.is_empty(),
     })
 }
 
 /// The first Recover on `/gcs/command`.
-fn recover_at(messages: &[RecordedMessage]) -> Option<f64> {
-    messages
-        .iter()
-        .filter(|m| m.topic == record::topics::GCS_COMMAND)
-        .find(|m| {
-            m.json::<GcsCommand>()
-                .is_ok_and(|c| matches!(c.command, Command::Recover))
-        })
-        .map(|m| m.log_time_ns as f64 * 1e-9)
-}
-
-/// `id`'s spells of being stuck, in time order.
 fn spells(t: &Timeline, id: u32) -> Vec<StuckSpell> {
     let routes = &t.routes[&id];
     let mut out = Vec::new();
@@ -128,25 +124,27 @@ fn spells(t: &Timeline, id: u32) -> Vec<StuckSpell> {
 }
 
 fn spell(t: &Timeline, id: u32, from_s: f64, to_s: f64, open_at_end: bool) -> StuckSpell {
-    let mut bound: BTreeMap<(Option<u32>, Option<u32>), usize> = BTreeMap::new();
+    let mid_s = 0.5 * (from_s + to_s);
+    let mut bound: BTreeMap<HeldBy, usize> = BTreeMap::new();
+    // Once per neighbour, not per constraint.
+    let mut holding_at_mid: BTreeMap<u32, bool> = BTreeMap::new();
     for (_, d) in t.decisions_in(id, from_s, to_s) {
         for c in d.constraints.iter().filter(|c| c.binding) {
-            let key = match c.source {
-                Source::Neighbour { id, .. } => (Some(id), None),
-                Source::Obstacle { index, .. } => (None, Some(index)),
+            let by = match c.source {
+                Source::Neighbour { id, .. } => HeldBy::Neighbour {
+                    id,
+                    holding: *holding_at_mid
+                        .entry(id)
+                        .or_insert_with(|| holding(t, id, mid_s)),
+                },
+                Source::Obstacle { index, .. } => HeldBy::Obstacle { index },
             };
-            *bound.entry(key).or_default() += 1;
+            *bound.entry(by).or_default() += 1;
         }
     }
-    let mid_s = 0.5 * (from_s + to_s);
     let mut held_by: Vec<Holder> = bound
         .into_iter()
-        .map(|((neighbour, obstacle), decisions)| Holder {
-            neighbour,
-            obstacle,
-            decisions,
-            holding: neighbour.is_some_and(|n| holding(t, n, mid_s)),
-        })
+        .map(|(by, decisions)| Holder { by, decisions })
         .collect();
     held_by.sort_by_key(|h| std::cmp::Reverse(h.decisions));
     held_by.truncate(HOLDERS_LISTED);
@@ -231,11 +229,10 @@ impl Unfinished {
 
 impl Holder {
     fn text(&self) -> String {
-        let what = match (self.neighbour, self.obstacle) {
-            (Some(n), _) if self.holding => format!("UAV {n} (holding at its goal)"),
-            (Some(n), _) => format!("UAV {n}"),
-            (None, Some(o)) => format!("obstacle {o}"),
-            (None, None) => "?".to_string(),
+        let what = match self.by {
+            HeldBy::Neighbour { id, holding: true } => format!("UAV {id} (holding at its goal)"),
+            HeldBy::Neighbour { id, holding: false } => format!("UAV {id}"),
+            HeldBy::Obstacle { index } => format!("obstacle {index}"),
         };
         format!("{what} in {} decisions", self.decisions)
     }
