@@ -13,9 +13,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use proto::{Message, Signer, Verifier};
 
-use crate::timeline::{GcsEvent, Phase, Timeline};
-use crate::view::SwarmView;
-use crate::{GCS_ID, manual, missions, timeline_config};
+use gcs_core::{GCS_ID, GcsEvent, Phase, SwarmView, Timeline, missions, timeline_config};
 
 /// Options of the `gcs` binary.
 #[derive(Debug, clap::Parser)]
@@ -113,7 +111,7 @@ pub fn run(
             .min(Duration::from_millis(100));
         match inbox.recv_timeout(wait) {
             Ok(Inbound::Datagram(bytes)) => gcs.receive(&bytes),
-            Ok(Inbound::Typed(line)) => match manual::parse(&line) {
+            Ok(Inbound::Typed(line)) => match gcs_core::parse_manual(&line) {
                 Ok((target, command)) => gcs.timeline.manual(target, command),
                 Err(e) => eprintln!("gcs: {e}"),
             },

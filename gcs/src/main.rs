@@ -1,5 +1,8 @@
-//! `gcs`: the swarm-hil ground control station.
+//! `gcs`: the swarm-hil ground control station — the UDP driver around `gcs-core`'s timeline.
+
+mod cli;
+mod driver;
 
 fn main() -> std::process::ExitCode {
-    gcs::cli::main()
+    cli::main()
 }

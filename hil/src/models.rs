@@ -97,7 +97,7 @@ pub fn judge_config(scenario: &Scenario) -> judge::JudgeConfig {
         crate::GROUND_HEIGHT_M,
     );
     c.landing_tolerance_m = crate::LANDING_TOLERANCE_M;
-    c.recovers = gcs::recovers(scenario);
+    c.recovers = gcs_core::recovers(scenario);
     c.obstacles = scenario.obstacles.clone();
     c.uavs = scenario
         .uavs
@@ -182,11 +182,11 @@ pub fn drop_reason(r: world::DropReason) -> proto::air_to_recorder::DropReason {
 }
 
 /// The payload's policy for a silent GCS, as the scenario names it.
-pub fn gcs_silence(p: scenario::GcsSilencePolicy) -> payload::GcsSilencePolicy {
+pub fn gcs_silence(p: scenario::GcsSilencePolicy) -> payload_core::GcsSilencePolicy {
     match p {
-        scenario::GcsSilencePolicy::Continue => payload::GcsSilencePolicy::Continue,
-        scenario::GcsSilencePolicy::Hold => payload::GcsSilencePolicy::Hold,
-        scenario::GcsSilencePolicy::Recover => payload::GcsSilencePolicy::Recover,
+        scenario::GcsSilencePolicy::Continue => payload_core::GcsSilencePolicy::Continue,
+        scenario::GcsSilencePolicy::Hold => payload_core::GcsSilencePolicy::Hold,
+        scenario::GcsSilencePolicy::Recover => payload_core::GcsSilencePolicy::Recover,
     }
 }
 

@@ -23,8 +23,8 @@ fn forged_land_commands_are_rejected_and_the_patrol_completes() {
     let mut sent = 0u64;
     let mut last_sent = Instant::now();
     let wrong_key = net::generate_key().expect("a key");
-    let mut unsigned = Signer::new(gcs::GCS_ID, None);
-    let mut wrong = Signer::new(gcs::GCS_ID, Some(wrong_key));
+    let mut unsigned = Signer::new(gcs_core::GCS_ID, None);
+    let mut wrong = Signer::new(gcs_core::GCS_ID, Some(wrong_key));
     let socket = net::multicast_sender(std::net::Ipv4Addr::LOCALHOST).expect("sender");
     let r = common::run_hil_watching(
         &common::run_args(None, &out, &[]),

@@ -160,11 +160,11 @@ fn two_payloads_pass_head_on_on_the_right_and_land() {
     }
 
     let mut gcs = TestGcs {
-        signer: Signer::new(gcs::GCS_ID, Some(key)),
+        signer: Signer::new(gcs_core::GCS_ID, Some(key)),
         socket: net::multicast_sender(layout.interface).expect("downlink socket"),
         group: SocketAddr::V4(layout.downlink),
     };
-    let missions: BTreeMap<u32, _> = gcs::missions(&scenario, 1)
+    let missions: BTreeMap<u32, _> = gcs_core::missions(&scenario, 1)
         .into_iter()
         .map(|m| (m.uav_id, m))
         .collect();

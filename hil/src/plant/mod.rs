@@ -142,7 +142,7 @@ pub fn run(args: PlantArgs) -> Result<()> {
     // catching up.
     let mut schedule_origin = Instant::now();
     let command_period_s =
-        (1.0 / scenario.params.command_hz).max(1.0 / payload::DEFAULT_RATES.command_hz);
+        (1.0 / scenario.params.command_hz).max(1.0 / payload_core::DEFAULT_RATES.command_hz);
     let mut pacer = Pacer::new(command_period_s, world.sample_period_s());
     let mut recorder_pacer = RecorderPacer::new(world.sample_period_s());
     tracing::info!(uavs = ids.len(), speed = args.speed, "plant up");

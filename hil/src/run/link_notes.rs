@@ -45,7 +45,7 @@ fn name_of(c: &serde_json::Value) -> String {
         .collect();
     match senders[..] {
         _ if senders.contains(&u64::from(crate::plant::AIR_ID)) => "plant".into(),
-        [id] if id == u64::from(gcs::GCS_ID) => "gcs".into(),
+        [id] if id == u64::from(gcs_core::GCS_ID) => "gcs".into(),
         [id] => format!("payload {id}"),
         _ => format!("recorder link {} from {}", c["conn"], c["peer"]),
     }

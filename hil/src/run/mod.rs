@@ -261,8 +261,8 @@ pub fn run(args: RunArgs) -> Result<crate::summary::Summary> {
                     // Without a recovery in the scenario nobody lands, so the GCS's "not
                     // every UAV landed" (exit 1) is expected: the verdict then rests on the
                     // mission cycles in the recording. Any other failure still fails the run.
-                    let gcs_ok =
-                        status.success() || (!gcs::recovers(&scenario) && status.code() == Some(1));
+                    let gcs_ok = status.success()
+                        || (!gcs_core::recovers(&scenario) && status.code() == Some(1));
                     if gcs_ok {
                         gcs_done = true;
                         continue;

@@ -31,7 +31,7 @@ pub use output::{
 };
 
 /// Sender id of the GCS on the wire.
-pub use gcs::GCS_ID;
+pub use gcs_core::GCS_ID;
 
 /// Options of a simulated run.
 #[derive(Clone, Debug, Default)]
@@ -64,9 +64,9 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
     for u in &scenario.uavs {
         nodes.insert(u.id, Node::new(u, &scenario.params, options.key.clone())?);
     }
-    let mut timeline = gcs::Timeline::new(
-        gcs::timeline_config(scenario),
-        gcs::missions(scenario, 1),
+    let mut timeline = gcs_core::Timeline::new(
+        gcs_core::timeline_config(scenario),
+        gcs_core::missions(scenario, 1),
         0.0,
     );
     let mut gcs_signer = Signer::new(GCS_ID, options.key.clone());
@@ -228,8 +228,8 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
             tracing::info!(t_s = t, ?event, "gcs");
         }
 
-        let done = timeline.phase() == gcs::Phase::Done
-            || (!gcs::recovers(scenario)
+        let done = timeline.phase() == gcs_core::Phase::Done
+            || (!gcs_core::recovers(scenario)
                 && nodes
                     .iter()
                     .all(|(&id, n)| crashed(id, t) || n.mission_done()));

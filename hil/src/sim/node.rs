@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 
 use anyhow::{Context, Result};
-use payload::{Event, Payload, PayloadConfig, Transmit};
+use payload_core::{Event, Payload, PayloadConfig, Transmit};
 use proto::air_to_recorder::{AirReport, Outcome};
 use proto::plant_to_uav::StateSample;
 use proto::{Key, Message, Signer, Verifier};

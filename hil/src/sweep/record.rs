@@ -135,7 +135,7 @@ pub fn straight_line_time_s(scenario: &Scenario, uav: &scenario::Uav) -> f64 {
         legs = dist(uav.start, first) + f64::from(cycles) * 2.0 * out;
         at = first;
     }
-    let recovers = gcs::recovers(scenario);
+    let recovers = gcs_core::recovers(scenario);
     let mut total = climb + legs / p.max_speed_mps.max(1e-9);
     if recovers {
         total += dist(at, uav.start) / p.max_speed_mps.max(1e-9) + climb;

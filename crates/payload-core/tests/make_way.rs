@@ -10,7 +10,7 @@
 
 mod common;
 
-use payload::{Event, Payload, PayloadConfig, STUCK_AFTER_S, Transmit, YIELD_S};
+use payload_core::{Event, Payload, PayloadConfig, STUCK_AFTER_S, Transmit, YIELD_S};
 use proto::gcs_to_uav::{Command, GcsCommand, Target};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};

@@ -2,7 +2,7 @@
 //! every expanded obstacle and are not much longer than the way round.
 
 use avoid::{DVec2, ObstacleShape, Obstacles, Params};
-use payload::{PathKind, ROUTE_CLEARANCE_M, Roadmap, path_length};
+use payload_core::{PathKind, ROUTE_CLEARANCE_M, Roadmap, path_length};
 
 fn params() -> Params {
     Params::default().validated().unwrap()

@@ -1,6 +1,6 @@
 //! The GCS timeline against a scripted swarm: phases, repeats until acknowledged, lost UAVs.
 
-use gcs::{GcsEvent, Phase, Timeline, TimelineConfig};
+use gcs_core::{GcsEvent, Phase, Timeline, TimelineConfig};
 use proto::gcs_to_uav::{Command, Target};
 use proto::uav_to_gcs::{PayloadCounters, UavStatus};
 use proto::uav_to_uav::UavMode;
@@ -31,7 +31,7 @@ fn status(mode: UavMode, mission_id: u32, at_altitude: bool, cycles: u32) -> Uav
 
 fn timeline(ids: &[u32]) -> Timeline {
     let scenario = scenario::builtin(scenario::DEFAULT_SCENARIO).unwrap();
-    let missions = gcs::missions(&scenario, 3)
+    let missions = gcs_core::missions(&scenario, 3)
         .into_iter()
         .filter(|m| ids.contains(&m.uav_id))
         .collect();
@@ -104,7 +104,7 @@ fn the_timeline_runs_launch_mission_recover_in_order_on_conditions() {
     assert_eq!(t.phase(), Phase::Land, "settles on the ground first");
     report(
         &mut t,
-        260.0 + gcs::LANDED_SETTLE_S,
+        260.0 + gcs_core::LANDED_SETTLE_S,
         status(UavMode::Landed, 3, false, 2),
     );
     assert_eq!(t.phase(), Phase::Done);
@@ -140,7 +140,7 @@ fn typed_commands_get_their_own_sequence_number() {
     let before: Vec<u32> = std::iter::from_fn(|| t.poll_transmit())
         .map(|c| c.command_seq)
         .collect();
-    let (target, command) = gcs::parse_manual("hold 113").unwrap();
+    let (target, command) = gcs_core::parse_manual("hold 113").unwrap();
     t.manual(target, command);
     let manual = t.poll_transmit().unwrap();
     assert_eq!(manual.command, Command::Hold);
@@ -203,7 +203,7 @@ fn the_gcs_keeps_the_link_alive_while_it_waits() {
 
 fn resumed(ids: &[u32]) -> Timeline {
     let scenario = scenario::builtin(scenario::DEFAULT_SCENARIO).unwrap();
-    let missions = gcs::missions(&scenario, 3)
+    let missions = gcs_core::missions(&scenario, 3)
         .into_iter()
         .filter(|m| ids.contains(&m.uav_id))
         .collect();

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use link::PayloadLink;
-use payload::{Event, Payload, Transmit};
+use payload_core::{Event, Payload, Transmit};
 use proto::{Message, Signer, Verifier};
 
 use crate::cli::FlyArgs;

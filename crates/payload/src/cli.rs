@@ -84,7 +84,7 @@ pub struct FlyArgs {
     pub counters_out: Option<PathBuf>,
 }
 
-/// `--gcs-silence`: see [`payload::GcsSilencePolicy`].
+/// `--gcs-silence`: see [`payload_core::GcsSilencePolicy`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum GcsSilence {
     /// Keep flying the mission (it is on board).
@@ -97,13 +97,13 @@ pub enum GcsSilence {
 
 impl FlyArgs {
     /// The board-side configuration of UAV `id`.
-    pub fn payload_config(&self, id: u32) -> payload::PayloadConfig {
-        let mut config = payload::PayloadConfig::new(id);
+    pub fn payload_config(&self, id: u32) -> payload_core::PayloadConfig {
+        let mut config = payload_core::PayloadConfig::new(id);
         config.arrival_radius_m = self.arrival_radius_m;
         config.gcs_silence = match self.gcs_silence {
-            GcsSilence::Continue => payload::GcsSilencePolicy::Continue,
-            GcsSilence::Hold => payload::GcsSilencePolicy::Hold,
-            GcsSilence::Recover => payload::GcsSilencePolicy::Recover,
+            GcsSilence::Continue => payload_core::GcsSilencePolicy::Continue,
+            GcsSilence::Hold => payload_core::GcsSilencePolicy::Hold,
+            GcsSilence::Recover => payload_core::GcsSilencePolicy::Recover,
         };
         config
     }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use payload::{Event, Payload, PayloadConfig, Transmit};
+use payload_core::{Event, Payload, PayloadConfig, Transmit};
 use proto::gcs_to_uav::{Command, GcsCommand, Target};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::{Entry, Heartbeat, UavMode};

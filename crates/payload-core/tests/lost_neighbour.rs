@@ -6,7 +6,7 @@
 
 mod common;
 
-use payload::{Payload, PayloadConfig, Transmit};
+use payload_core::{Payload, PayloadConfig, Transmit};
 use proto::gcs_to_uav::{Command, GcsCommand, Target};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_plant::OFFBOARD_LOSS;

@@ -1,6 +1,6 @@
 //! The payload core through its public API, driven by a tiny kinematic plant in the test.
 
-use payload::{Event, GcsSilencePolicy, Payload, PayloadConfig, Transmit};
+use payload_core::{Event, GcsSilencePolicy, Payload, PayloadConfig, Transmit};
 use proto::gcs_to_uav::{AvoidanceParams, Command, GcsCommand, MissionParams, RouteMode, Target};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};

@@ -6,7 +6,7 @@
 //! mesh, GCS commands — and pulls out what to send ([`Transmit`]) and what happened ([`Event`]).
 //!
 //! ```
-//! use payload::{Payload, PayloadConfig, Transmit};
+//! use payload_core::{Payload, PayloadConfig, Transmit};
 //! use proto::plant_to_uav::StateSample;
 //!
 //! let mut uav = Payload::new(PayloadConfig::new(113)).unwrap();
