@@ -52,7 +52,9 @@
 //!   sight (line-of-sight pulling), at full speed until the remaining route length is short
 //!   ([`along`]); the VO then turns that into the command as before.
 //! * **Stuck** ([`Progress`]): no shrinking of the remaining route length by
-//!   [`PROGRESS_STEP_M`] for [`STUCK_AFTER_S`] is being stuck. The UAV then plans again without
+//!   [`PROGRESS_STEP_M`] for [`STUCK_AFTER_S`] is being stuck; a plan for lost sight measures
+//!   the new route afresh but keeps the clock (a UAV that flip-flops between two routes without
+//!   getting closer is stuck all the same). The UAV then plans again without
 //!   the corner it was heading for (the other way round), or, on a straight leg (blocked by
 //!   neighbours), side-steps 30 m ahead at 60° to the right (then alternately left). Both are
 //!   reported: [`Event::Stuck`], [`Event::Route`], and the route layer's waypoint and

@@ -96,6 +96,7 @@ impl Navigator {
             self.times_stuck = 0;
             self.stuck_at_m = None;
             self.side_step = None;
+            self.progress = None;
             planned = Some(self.replan(Replan::NewGoal, position, goal, roadmap));
         }
         if planned.is_some() {
@@ -114,6 +115,13 @@ impl Navigator {
         {
             planned = Some(self.replan(Replan::LostSight, position, goal, roadmap));
             self.last_plan_s = now_s;
+            // The new route's length is not comparable with the old one's, but the time
+            // without progress goes on: flip-flopping between two routes in sight of neither
+            // is being stuck (and the heartbeat must say so, for holders to make way).
+            let remaining = self.remaining(position);
+            if let Some(p) = &mut self.progress {
+                p.rebase(remaining);
+            }
         }
         let remaining = self.remaining(position);
         let progress = self
@@ -184,7 +192,6 @@ impl Navigator {
     ) -> Planned {
         let path = roadmap.plan(position, goal, &self.banned);
         self.waypoints = path.waypoints.clone();
-        self.progress = None;
         Planned { why, path }
     }
 
@@ -198,6 +205,8 @@ impl Navigator {
         goal: DVec2,
         roadmap: &mut Roadmap,
     ) -> Planned {
+        // Told stuck: the progress clock restarts with the new route or side-step.
+        self.progress = None;
         self.side_step = None;
         if self.waypoints.len() > 1 {
             self.banned.push(self.waypoints[0]);
@@ -217,7 +226,6 @@ impl Navigator {
         self.side_step = candidates
             .into_iter()
             .find(|&s| !roadmap.inside(s) && roadmap.visible(position, s));
-        self.progress = None;
         let mut waypoints: Vec<DVec2> = self.side_step.into_iter().collect();
         waypoints.extend(&self.waypoints);
         Planned {

@@ -29,6 +29,13 @@ impl Progress {
         *self = Self::new(now_s, remaining_m);
     }
 
+    /// A new route from where the UAV is (it lost sight of the old one): its length is
+    /// measured afresh, but the time without progress goes on. A UAV that keeps losing sight
+    /// of its route without getting anywhere is stuck all the same.
+    pub fn rebase(&mut self, remaining_m: f64) {
+        self.best_m = remaining_m;
+    }
+
     /// Seconds since the last progress.
     pub fn stalled_for_s(&self, now_s: f64) -> f64 {
         now_s - self.since_s
