@@ -34,6 +34,11 @@ enum Command {
         /// Swarm key file (default: a key derived from the seed, so runs are reproducible).
         #[arg(long)]
         key: Option<PathBuf>,
+        /// Leave out run.mcap and the plots: only summary.json (the verdict, judged on the same
+        /// ground truth) is written. For large swarms and long runs, whose recording would not
+        /// fit on disk or whose plots would not fit in memory.
+        #[arg(long)]
+        no_recording: bool,
     },
     /// List the built-in scenarios.
     Scenarios,
@@ -112,6 +117,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             seed,
             out,
             key,
+            no_recording,
         } => {
             let scenario = crate::load_scenario(&scenario)?;
             let seed = seed.unwrap_or(scenario.seed);
@@ -124,7 +130,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 key: Some(key),
                 ..Default::default()
             };
-            let summary = crate::sim::simulate_to_dir(&scenario, &options, &out)?;
+            let summary = if no_recording {
+                crate::sim::simulate_verdict_to_dir(&scenario, &options, &out)?
+            } else {
+                crate::sim::simulate_to_dir(&scenario, &options, &out)?
+            };
             print!("{}", summary.verdict());
             println!("wrote {}", out.display());
             Ok(if summary.passed() {

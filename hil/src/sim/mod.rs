@@ -27,7 +27,8 @@ use crate::sink::{Recorded, Sink};
 use crate::summary::{Summary, TopicCount};
 use node::{Node, Routed};
 pub use output::{
-    add_recorded_counts, key_from_seed, kind_of_topic, simulate_to_dir, write_summary,
+    add_recorded_counts, key_from_seed, kind_of_topic, simulate_to_dir, simulate_verdict_to_dir,
+    write_summary,
 };
 
 /// Sender id of the GCS on the wire.

@@ -42,6 +42,23 @@ pub fn simulate_to_dir(scenario: &Scenario, options: &SimOptions, out: &Path) ->
     Ok(summary)
 }
 
+/// Simulates `scenario` without recording it (`hil sim --no-recording`): only `summary.json`
+/// is written into `out`. The judge sees the same ground truth, so the verdict is the one a
+/// recorded run gets; the summary's recorded counts and topics are empty.
+pub fn simulate_verdict_to_dir(
+    scenario: &Scenario,
+    options: &SimOptions,
+    out: &Path,
+) -> Result<Summary> {
+    fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut summary = simulate(scenario, options, &mut crate::sink::NullSink)?;
+    summary
+        .notes
+        .push("not recorded (--no-recording): no run.mcap, no plots".into());
+    write_summary(out, &summary)?;
+    Ok(summary)
+}
+
 /// Writes `summary.json` into `out`.
 pub fn write_summary(out: &Path, summary: &Summary) -> Result<()> {
     let path = out.join("summary.json");
