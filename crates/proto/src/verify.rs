@@ -179,7 +179,39 @@ impl Verifier {
     /// Verify, decode and order-check a datagram received at `now_us`; every rejection is
     /// counted. Only accepted datagrams advance the replay state.
     pub fn open(&mut self, now_us: u64, bytes: &[u8]) -> Result<(Header, Message), Reject> {
-        let result = self.check(now_us, bytes);
+        let checked = self.authenticate(bytes);
+        match self.admit(now_us, checked.as_ref().map(|(h, _)| h)) {
+            Ok(()) => checked,
+            Err(r) => Err(r),
+        }
+    }
+
+    /// The half of [`open`](Self::open) that depends only on the bytes, the key and the
+    /// maximum size: framing, tag and body. Nothing is counted and no state changes, so one
+    /// result can stand for every receiver with the same key and configuration (the
+    /// simulator checks each copy of a heartbeat once, not once per receiver). Hand it to
+    /// each receiver's [`admit`](Self::admit).
+    pub fn authenticate(&self, bytes: &[u8]) -> Result<(Header, Message), Reject> {
+        let frame = split(bytes, self.config.max_datagram.min(MAX_DATAGRAM))?;
+        let header = frame.header;
+        if let Some(tagger) = &self.tagger {
+            let tag = frame.tag.ok_or(Reject::Unsigned)?;
+            if !tagger.verify(frame.covered, tag) {
+                return Err(Reject::BadTag);
+            }
+        }
+        let msg = decode_body(&header, frame.body)?;
+        Ok((header, msg))
+    }
+
+    /// The receiver's half of [`open`](Self::open), for the header of an authenticated
+    /// datagram (or why it was not): order and freshness at `now_us`, and the count of every
+    /// rejection. Only an admitted datagram advances the replay state. `open` is
+    /// `authenticate` then `admit`, so the two give the same results and counters.
+    pub fn admit(&mut self, now_us: u64, checked: Result<&Header, &Reject>) -> Result<(), Reject> {
+        let result = checked
+            .map_err(Clone::clone)
+            .and_then(|h| self.order(now_us, h));
         if let Err(r) = &result {
             self.counters.count(r);
         }
@@ -196,16 +228,7 @@ impl Verifier {
         self.last.get(&(sender, kind)).copied()
     }
 
-    fn check(&mut self, now_us: u64, bytes: &[u8]) -> Result<(Header, Message), Reject> {
-        let frame = split(bytes, self.config.max_datagram.min(MAX_DATAGRAM))?;
-        let header = frame.header;
-        if let Some(tagger) = &self.tagger {
-            let tag = frame.tag.ok_or(Reject::Unsigned)?;
-            if !tagger.verify(frame.covered, tag) {
-                return Err(Reject::BadTag);
-            }
-        }
-        let msg = decode_body(&header, frame.body)?;
+    fn order(&mut self, now_us: u64, header: &Header) -> Result<(), Reject> {
         let key = (header.sender, header.kind);
         if self
             .last
@@ -224,6 +247,6 @@ impl Verifier {
             self.prune_at = (2 * self.last.len()).max(PRUNE_AT);
         }
         self.last.insert(key, header.timestamp_us);
-        Ok((header, msg))
+        Ok(())
     }
 }

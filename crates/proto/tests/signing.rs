@@ -95,6 +95,45 @@ fn replay_and_reorder() {
 }
 
 #[test]
+fn authenticated_once_then_admitted_by_each_receiver_is_open_by_each() {
+    // The simulator authenticates a datagram once and lets every receiver admit it: each must
+    // end with the results and counters `open` gives it, good, replayed, stale, forged and
+    // malformed datagrams alike.
+    let mut s = Signer::new(113, Some(key()));
+    let good = s.seal(10 * S, &command()).unwrap();
+    let later = s.seal(11 * S, &command()).unwrap();
+    let forged = Signer::new(113, Some(Key::from_bytes([1; 32])))
+        .seal(12 * S, &command())
+        .unwrap();
+    let stream = [
+        (10 * S, &good[..]),
+        (10 * S, &good[..]),
+        (11 * S, &later[..]),
+        (11 * S, &good[..]),
+        (12 * S, &forged[..]),
+        (12 * S, &later[..7]),
+        (30 * S, &later[..]),
+    ];
+    let authenticator = keyed();
+    let (mut by_open, mut by_admit) = ([keyed(), keyed()], [keyed(), keyed()]);
+    for (now, bytes) in stream {
+        let checked = authenticator.authenticate(bytes);
+        for (o, a) in by_open.iter_mut().zip(by_admit.iter_mut()) {
+            let opened = o.open(now, bytes).map(|(h, _)| h);
+            let admitted = a
+                .admit(now, checked.as_ref().map(|(h, _)| h))
+                .map(|()| checked.as_ref().unwrap().0);
+            assert_eq!(admitted, opened, "at {now} µs");
+        }
+    }
+    for (o, a) in by_open.iter().zip(&by_admit) {
+        assert_eq!(a.counters(), o.counters());
+        assert_eq!(a.counters().total(), 5, "{:?}", a.counters());
+    }
+    assert_eq!(*authenticator.counters(), RejectCounters::default());
+}
+
+#[test]
 fn replay_state_is_per_sender_and_kind() {
     let mut s = Signer::new(113, Some(key()));
     let mut other = Signer::new(112, Some(key()));

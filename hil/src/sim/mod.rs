@@ -11,12 +11,12 @@
 mod node;
 mod output;
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, bail};
-use proto::{Key, Message, Signer};
+use proto::{Header, Key, Message, Reject, Signer};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use scenario::Scenario;
@@ -72,6 +72,8 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
     );
     let mut gcs_signer = Signer::new(GCS_ID, options.key.clone());
     let mut gcs_verifier = proto::Verifier::new(options.key.clone(), Default::default());
+    // The nodes' key and configuration: what `authenticate` finds holds for every receiver.
+    let authenticator = proto::Verifier::new(options.key.clone(), Default::default());
     let mut gcs_link: DelayQueue<GcsLink> = DelayQueue::new();
     let judge = judge::Judge::new(crate::models::judge_config(scenario));
     let mut sink = JudgeSink::new(judge, sink);
@@ -92,13 +94,21 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
             bail!("cancelled at t = {t:.1} s");
         }
 
-        // 1. Datagrams due now: the air's copies, then the GCS link.
-        for (to, bytes) in world.take_due() {
-            if crashed(to, t) {
+        // 1. Datagrams due now: the air's copies, then the GCS link. Every copy of a heartbeat
+        // carries the same bytes and every node has the same key, so each distinct datagram is
+        // authenticated and decoded once per instant; each receiver still admits it (order,
+        // freshness, its own counters) exactly as `Verifier::open` would.
+        let due = world.take_due();
+        let mut checked: HashMap<&[u8], Result<(Header, Message), Reject>> = HashMap::new();
+        for (to, bytes) in &due {
+            if crashed(*to, t) {
                 continue;
             }
-            if let Some(node) = nodes.get_mut(&to) {
-                node.receive(t, now_us, &bytes, &mut sink, &mut counts);
+            if let Some(node) = nodes.get_mut(to) {
+                let opened = checked
+                    .entry(bytes.as_slice())
+                    .or_insert_with(|| authenticator.authenticate(bytes));
+                node.receive_checked(t, now_us, bytes, opened, &mut sink, &mut counts);
             }
         }
         while let Some((_, item)) = gcs_link.pop_due(t) {

@@ -6,7 +6,7 @@ use anyhow::{Context, Result};
 use payload_core::{Event, Payload, PayloadConfig, Transmit};
 use proto::air_to_recorder::{AirReport, Outcome};
 use proto::plant_to_uav::StateSample;
-use proto::{Key, Message, Signer, Verifier};
+use proto::{Header, Key, Message, Reject, Signer, Verifier};
 
 use crate::sink::{Recorded, Sink};
 use crate::summary::TopicCount;
@@ -62,13 +62,33 @@ impl Node {
         sink: &mut dyn Sink,
         counts: &mut BTreeMap<String, TopicCount>,
     ) {
-        match self.verifier.open(now_us, bytes) {
-            Ok((header, Message::Heartbeat(hb))) => {
-                self.payload.handle_heartbeat(t, header.sender, &hb)
+        let checked = self.verifier.authenticate(bytes);
+        self.receive_checked(t, now_us, bytes, &checked, sink, counts);
+    }
+
+    /// A datagram arrived whose bytes were already authenticated (`Verifier::authenticate`
+    /// with this node's key: the simulator checks each distinct datagram once per instant,
+    /// however many receivers it reaches); this node's verifier admits it or not, as `open`
+    /// would have.
+    pub fn receive_checked(
+        &mut self,
+        t: f64,
+        now_us: u64,
+        bytes: &[u8],
+        checked: &Result<(Header, Message), Reject>,
+        sink: &mut dyn Sink,
+        counts: &mut BTreeMap<String, TopicCount>,
+    ) {
+        let admitted = self
+            .verifier
+            .admit(now_us, checked.as_ref().map(|(header, _)| header));
+        match (admitted, checked) {
+            (Ok(()), Ok((header, Message::Heartbeat(hb)))) => {
+                self.payload.handle_heartbeat(t, header.sender, hb)
             }
-            Ok((_, Message::Gcs(command))) => self.payload.handle_gcs(t, &command),
-            Ok(_) => {}
-            Err(reject) => {
+            (Ok(()), Ok((_, Message::Gcs(command)))) => self.payload.handle_gcs(t, command),
+            (Ok(()), _) => {}
+            (Err(reject), _) => {
                 let topic = match proto::decode(bytes) {
                     Ok((_, Message::Gcs(_))) => "gcs_command",
                     _ => "heartbeat",
