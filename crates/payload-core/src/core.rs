@@ -79,10 +79,6 @@ pub struct Payload {
     last_command_seq: Option<u32>,
     duplicate_id_seen: bool,
     last_decision_mode: Option<avoid::DecisionMode>,
-    /// After a command beyond one period's acceleration (the avoidance's
-    /// `AccelerationLimitExceeded` fallback): the ground velocity the UAV can have reached by
-    /// the next command, one period's acceleration towards it.
-    beyond_reach: Option<DVec2>,
     /// The route layer: the waypoint the desired velocity points at, and stuck detection.
     navigator: Navigator,
     /// The route layer's word on the current command (Mission and Recover only).
@@ -135,7 +131,6 @@ impl Payload {
             last_command_seq: None,
             duplicate_id_seen: false,
             last_decision_mode: None,
-            beyond_reach: None,
             navigator: Navigator::default(),
             steer: None,
             make_way: MakeWay::default(),
@@ -616,7 +611,6 @@ impl Payload {
                 guidance::fly_to(position, self.land_point, altitude, max_speed, climb, gains)
             }
         };
-        let beyond_reach = self.beyond_reach.take();
         if !self.airborne() {
             // Taking off, the wind acts as soon as the UAV rises; on the ground (a touchdown)
             // it does not, and a wind correction would slide the UAV along the ground.
@@ -631,14 +625,8 @@ impl Payload {
             id: self.config.id,
             position,
             // The acceleration limit applies to the command: centred on the ground velocity
-            // the last command asked for, not on the measurement (see `velocity_loop`) — or,
-            // when that command lay beyond one period's reach, on where the UAV can have got
-            // to: planning from the far command as if it were flown already, the next choices
-            // were made for a velocity the airframe was seconds away from.
-            velocity: match beyond_reach {
-                Some(v) => v.extend(velocity.z),
-                None => self.velocity_loop.intended_ground(velocity.z),
-            },
+            // the last command asked for, not on the measurement (see `velocity_loop`).
+            velocity: self.velocity_loop.intended_ground(velocity.z),
             priority: self.priority(),
             radius_m,
         };
@@ -669,12 +657,6 @@ impl Payload {
         let decision = avoid::decide(self.avoid_params(), &own, desired, &neighbours, obstacles);
         let chosen = decision.chosen;
         self.last_decision_mode = Some(decision.mode);
-        if let Some(avoid::Fallback::AccelerationLimitExceeded { .. }) = decision.fallback {
-            let params = self.avoid_params();
-            let step = params.max_accel_mps2 * params.command_period_s;
-            let from = own.velocity.truncate();
-            self.beyond_reach = Some(from + (chosen.truncate() - from).clamp_length_max(step));
-        }
         let inputs = avoid::DecisionInputs {
             params: self.avoid_params().clone(),
             own,
