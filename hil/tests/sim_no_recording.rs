@@ -32,8 +32,24 @@ fn without_recording_the_verdict_is_the_recorded_runs() {
         .collect();
     assert_eq!(left, ["summary.json"], "only the summary is written");
     assert_eq!(bare_code, recorded_code);
-    assert_eq!(bare["judgement"], recorded["judgement"]);
-    assert_eq!(bare["duration_s"], recorded["duration_s"]);
+    // The judgement (flattened into the summary) and the run's end are the same; only what
+    // the recorder counted and the notes may differ.
+    let recorded = recorded.as_object().unwrap();
+    for key in [
+        "verdict",
+        "uavs",
+        "min_separation_m",
+        "violations",
+        "events",
+        "duration_s",
+    ] {
+        assert!(!recorded[key].is_null(), "the summary has {key}");
+    }
+    for (key, value) in recorded {
+        if !["messages", "topics", "notes"].contains(&key.as_str()) {
+            assert_eq!(&bare[key], value, "{key}");
+        }
+    }
     assert!(
         bare["notes"]
             .as_array()
