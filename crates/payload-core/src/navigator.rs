@@ -109,24 +109,23 @@ impl Navigator {
         }
         // Out of sight of every waypoint: plan again, but not at every command while a new
         // route is not in sight either (e.g. deep in an expanded obstacle after a dodge).
-        if self.side_step.is_none()
+        let lost_sight = self.side_step.is_none()
             && !self.pull(position, roadmap)
-            && now_s - self.last_plan_s >= LOST_SIGHT_REPLAN_S
-        {
+            && now_s - self.last_plan_s >= LOST_SIGHT_REPLAN_S;
+        if lost_sight {
             planned = Some(self.replan(Replan::LostSight, position, goal, roadmap));
             self.last_plan_s = now_s;
-            // The new route's length is not comparable with the old one's, but the time
-            // without progress goes on: flip-flopping between two routes in sight of neither
-            // is being stuck (and the heartbeat must say so, for holders to make way).
-            let remaining = self.remaining(position);
-            if let Some(p) = &mut self.progress {
-                p.rebase(remaining);
-            }
         }
         let remaining = self.remaining(position);
         let progress = self
             .progress
             .get_or_insert_with(|| Progress::new(now_s, remaining));
+        if lost_sight {
+            // The new route's length is not comparable with the old one's, but the time
+            // without progress goes on: flip-flopping between two routes in sight of neither
+            // is being stuck (and the heartbeat must say so, for holders to make way).
+            progress.rebase(remaining);
+        }
         let to_goal_m = position.distance(goal);
         if to_goal_m <= arrival_m
             || self
