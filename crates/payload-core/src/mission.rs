@@ -19,6 +19,10 @@ pub enum MissionError {
     /// A rate, altitude or point is not a positive finite number.
     #[error("{0}")]
     Invalid(&'static str),
+    /// The avoidance variant number is none this payload knows (a newer GCS?): flying another
+    /// algorithm than the one asked for would be worse than refusing the mission.
+    #[error("avoidance variant {0} is unknown (0 = VO, 1 = RVO)")]
+    UnknownVariant(u8),
 }
 
 /// Rates of the payload's loops in sim time (the paper's HIL: 10, 4 and 1 Hz).
@@ -63,7 +67,7 @@ impl Mission {
             max_height_diff_m: a.max_height_diff_m,
             obstacle_tau_s: a.obstacle_tau_s,
             obstacle_range_m: a.obstacle_range_m,
-            variant: variant_from_wire(a.variant),
+            variant: variant_from_wire(a.variant)?,
             ..avoid::Params::default()
         }
         .validated()?;
@@ -117,11 +121,13 @@ impl Mission {
     }
 }
 
-/// The wire's variant number: 0 = VO (the paper), 1 = RVO; anything else falls back to VO.
-pub fn variant_from_wire(v: u8) -> avoid::Variant {
+/// The wire's variant number: 0 = VO (the paper), 1 = RVO (the GCS's `variant_to_wire` is the
+/// other way); any other number is refused, not flown as VO.
+pub fn variant_from_wire(v: u8) -> Result<avoid::Variant, MissionError> {
     match v {
-        1 => avoid::Variant::Rvo,
-        _ => avoid::Variant::Vo,
+        0 => Ok(avoid::Variant::Vo),
+        1 => Ok(avoid::Variant::Rvo),
+        other => Err(MissionError::UnknownVariant(other)),
     }
 }
 

@@ -246,6 +246,36 @@ fn an_invalid_mission_is_refused_and_the_old_one_kept() {
 }
 
 #[test]
+fn a_mission_with_an_unknown_avoidance_variant_is_refused_not_flown_as_vo() {
+    let mut b = Bench::new();
+    b.step();
+    b.gcs(
+        1,
+        Command::Params(mission(vec![[30.0, 0.0]], RouteMode::Goto)),
+    );
+    let mut newer = mission(vec![[30.0, 0.0]], RouteMode::Goto);
+    newer.mission_id = 8;
+    newer.avoidance.variant = 7;
+    b.gcs(2, Command::Params(newer));
+    assert_eq!(b.uav.status().mission_id, 7, "the old mission is kept");
+    b.step();
+    let reason = b.events.iter().find_map(|e| match e {
+        Event::MissionRejected {
+            mission_id: 8,
+            reason,
+        } => Some(reason.clone()),
+        _ => None,
+    });
+    assert!(
+        reason.as_deref().is_some_and(|r| r.contains("variant 7")),
+        "{reason:?}"
+    );
+    for (wire, variant) in [(0, avoid::Variant::Vo), (1, avoid::Variant::Rvo)] {
+        assert_eq!(payload_core::variant_from_wire(wire).unwrap(), variant);
+    }
+}
+
+#[test]
 fn a_stale_plant_commands_zero_velocity_and_recovers() {
     let mut b = Bench::new();
     b.start_mission(vec![[300.0, 0.0]], RouteMode::Goto);
