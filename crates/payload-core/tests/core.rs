@@ -1,9 +1,11 @@
 //! The payload core through its public API, driven by a tiny kinematic plant in the test.
 
+mod common;
+
 use payload_core::{Event, GcsSilencePolicy, Payload, PayloadConfig, Transmit};
-use proto::gcs_to_uav::{AvoidanceParams, Command, GcsCommand, MissionParams, RouteMode, Target};
+use proto::gcs_to_uav::{Command, GcsCommand, MissionParams, RouteMode, Target};
 use proto::plant_to_uav::StateSample;
-use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
+use proto::uav_to_uav::{Heartbeat, UavMode, status};
 
 const ID: u32 = 113;
 const T: f64 = 0.1;
@@ -11,31 +13,9 @@ const T: f64 = 0.1;
 fn mission(route: Vec<[f64; 2]>, mode: RouteMode) -> MissionParams {
     MissionParams {
         mission_id: 7,
-        uav_id: ID,
-        launch_point: [0.0, 0.0],
-        route,
         route_mode: mode,
-        patrol_cycles: 1,
-        priority: 2,
-        avoidance: AvoidanceParams {
-            safe_distance_m: 15.0,
-            margin_m: 3.0,
-            max_speed_mps: 5.0,
-            max_accel_mps2: 2.0,
-            max_range_m: 75.0,
-            max_height_diff_m: 10.0,
-            obstacle_tau_s: 20.0,
-            obstacle_range_m: 100.0,
-            variant: 0,
-        },
-        cruise_altitude_m: 20.0,
-        climb_rate_mps: 2.0,
-        heartbeat_hz: 1.0,
-        sample_hz: 10.0,
-        command_hz: 4.0,
-        heartbeat_max_age_s: 3.0,
         gcs_silence_s: 30.0,
-        obstacles: vec![],
+        ..common::goto_mission(ID, route)
     }
 }
 
@@ -317,21 +297,7 @@ fn a_stale_plant_commands_zero_velocity_and_recovers() {
 fn another_board_with_the_same_id_is_reported_and_the_uav_keeps_flying() {
     let mut b = Bench::new();
     b.run_until(3.0, |b| b.t > 2.0);
-    let foreign = Entry {
-        id: ID,
-        valency: 0,
-        total_known: 1,
-        position: [500.0, 500.0, 60.0],
-        velocity: [0.0; 3],
-        gps_time_s: b.t,
-        mode: UavMode::Mission,
-        replacement_id: 0,
-        target_id: 0,
-        want_target_id: 0,
-        cost: 0.0,
-        status: 0,
-        priority: 2,
-    };
+    let foreign = common::entry(ID, [500.0, 500.0, 60.0], [0.0; 3], b.t);
     b.uav.handle_heartbeat(
         b.t,
         ID,

@@ -15,19 +15,9 @@ const T: f64 = 0.1;
 fn neighbour(position: [f64; 3], velocity: [f64; 3], t_s: f64) -> Heartbeat {
     Heartbeat {
         entries: vec![Entry {
-            id: 9,
-            valency: 0,
-            total_known: 1,
-            position,
-            velocity,
-            gps_time_s: t_s,
-            mode: UavMode::Mission,
-            replacement_id: 0,
             target_id: 1,
             want_target_id: 1,
-            cost: 0.0,
-            status: 0,
-            priority: 2,
+            ..common::entry(9, position, velocity, t_s)
         }],
     }
 }

@@ -48,19 +48,9 @@ impl Neighbour {
     fn heartbeat(&self, t_s: f64) -> Heartbeat {
         Heartbeat {
             entries: vec![Entry {
-                id: 9,
                 valency: 1,
                 total_known: 2,
-                position: self.position,
-                velocity: self.velocity,
-                gps_time_s: t_s,
-                mode: UavMode::Mission,
-                replacement_id: 0,
-                target_id: 0,
-                want_target_id: 0,
-                cost: 0.0,
-                status: 0,
-                priority: 2,
+                ..common::entry(9, self.position, self.velocity, t_s)
             }],
         }
     }

@@ -23,19 +23,11 @@ const GOAL: [f64; 2] = [40.0, 0.0];
 fn neighbour(t_s: f64, at: [f64; 2], cost: f32, status: u32) -> Heartbeat {
     Heartbeat {
         entries: vec![Entry {
-            id: 9,
-            valency: 0,
-            total_known: 1,
-            position: [at[0], at[1], 20.0],
-            velocity: [0.0; 3],
-            gps_time_s: t_s,
-            mode: UavMode::Mission,
-            replacement_id: 0,
             target_id: 1,
             want_target_id: 1,
             cost,
             status,
-            priority: 2,
+            ..common::entry(9, [at[0], at[1], 20.0], [0.0; 3], t_s)
         }],
     }
 }

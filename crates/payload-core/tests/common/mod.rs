@@ -1,6 +1,7 @@
 //! Fixtures shared by the pure-loop flight tests of the payload core.
 
 use proto::gcs_to_uav::{AvoidanceParams, MissionParams, RouteMode};
+use proto::uav_to_uav::{Entry, UavMode};
 
 /// A goto mission for UAV `uav_id` along `route`: 15 m safe distance, 5 m/s, 1 Hz heartbeats,
 /// cruise at 20 m, launch point at the origin, a GCS that never counts as silent.
@@ -32,5 +33,25 @@ pub fn goto_mission(uav_id: u32, route: Vec<[f64; 2]>) -> MissionParams {
         heartbeat_max_age_s: 3.0,
         gcs_silence_s: 1000.0,
         obstacles: vec![],
+    }
+}
+
+/// A neighbour's own heartbeat entry: UAV `id` in Mission at `position` with `velocity`, as of
+/// `gps_time_s`, priority 2, nothing else set (struct-update the fields a test needs).
+pub fn entry(id: u32, position: [f64; 3], velocity: [f64; 3], gps_time_s: f64) -> Entry {
+    Entry {
+        id,
+        valency: 0,
+        total_known: 1,
+        position,
+        velocity,
+        gps_time_s,
+        mode: UavMode::Mission,
+        replacement_id: 0,
+        target_id: 0,
+        want_target_id: 0,
+        cost: 0.0,
+        status: 0,
+        priority: 2,
     }
 }
