@@ -2,14 +2,24 @@
 
 use std::process::ExitCode;
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use clap::Parser;
+use launch::GcsArgs;
 
-use crate::driver::{Args, run};
+use crate::driver::run;
+
+/// The ground control station of a swarm-hil run: broadcasts launch, patrol, recover and land
+/// over the GCS group and follows the UAVs' statuses.
+#[derive(Debug, Parser)]
+#[command(name = "gcs", version)]
+struct Cli {
+    #[command(flatten)]
+    args: GcsArgs,
+}
 
 /// Runs the GCS with the process's arguments.
 pub fn main() -> ExitCode {
-    let args = Args::parse();
+    let args = Cli::parse().args;
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -27,23 +37,9 @@ pub fn main() -> ExitCode {
     }
 }
 
-fn start(args: Args) -> Result<bool> {
-    let scenario = match scenario::builtin(&args.scenario) {
-        Some(s) => s,
-        None => scenario::load(std::path::Path::new(&args.scenario))
-            .map_err(|e| anyhow::anyhow!("{e}"))?,
-    };
-    let key = match (&args.key, args.no_key) {
-        (Some(path), _) => Some(net::read_key(path)?),
-        (None, true) => {
-            tracing::warn!("GCS WITHOUT a swarm key: commands are unsigned");
-            None
-        }
-        (None, false) => bail!("no swarm key: give --key FILE (see `hil keygen`) or --no-key"),
-    };
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(signal, std::sync::Arc::clone(&stop))?;
-    }
+fn start(args: GcsArgs) -> Result<bool> {
+    let scenario = launch::load_scenario(&args.scenario)?;
+    let key = launch::key_from_args(args.key.as_deref(), args.no_key)?;
+    let stop = launch::stop_flag()?;
     run(args, scenario, key, stop)
 }

@@ -5,8 +5,8 @@
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hil::sim::{SimOptions, simulate};
-use hil::sink::NullSink;
+use recorder::sink::NullSink;
+use sim::{SimOptions, simulate};
 
 /// 1,000 UAVs on a 25 × 40 grid, 60 m apart, patrolling 200 m east and west in alternate rows,
 /// heard within 300 m; 60 s of sim time (launch to a 10 m cruise altitude, then patrol).
@@ -34,7 +34,7 @@ fn thousand() -> scenario::Scenario {
 fn real_time_factor(scenario: &scenario::Scenario) -> (f64, Duration) {
     let options = SimOptions {
         seed: None,
-        key: Some(hil::sim::key_from_seed(1)),
+        key: Some(sim::key_from_seed(1)),
         ..Default::default()
     };
     let started = Instant::now();

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
-use crate::sim::SimOptions;
+use sim::SimOptions;
 
 /// swarm-hil: hardware-in-the-loop test harness for UAV swarms flying decentralized
 /// velocity-obstacle avoidance.
@@ -20,7 +20,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run the swarm as real processes: plant, recorder, GCS and one payload per UAV.
-    Run(crate::run::RunArgs),
+    Run(supervisor::RunArgs),
     /// Simulate a scenario in one process, in virtual time (deterministic for a seed).
     Sim {
         /// A built-in scenario name or a TOML file.
@@ -53,15 +53,15 @@ enum Command {
         scenario: String,
     },
     /// The plant process (motion model, air emulator, board bridge); started by `hil run`.
-    Plant(crate::plant::PlantArgs),
+    Plant(launch::PlantArgs),
     /// The recorder process (every datagram and sample into MCAP); started by `hil run`.
-    Record(crate::recorder::RecordArgs),
+    Record(launch::RecordArgs),
     /// Diagnose a recording: who came too close, when, how close, and why (exit 1 on violations).
-    Replay(crate::replay::ReplayArgs),
+    Replay(replay::ReplayArgs),
     /// Campaigns: thousands of generated scenarios (random or a grid) with `hil sim`, on every
     /// core or as shards of a batch engine, and one report of rates, failure classes and worst
     /// cases.
-    Sweep(crate::sweep::SweepArgs),
+    Sweep(sweep_runner::SweepArgs),
     /// Write a new random swarm key (mode 0600) to FILE.
     Keygen {
         /// Where to write it; an existing file is never overwritten.
@@ -119,11 +119,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
             key,
             no_recording,
         } => {
-            let scenario = crate::load_scenario(&scenario)?;
+            let scenario = launch::load_scenario(&scenario)?;
             let seed = seed.unwrap_or(scenario.seed);
             let key = match key {
                 Some(path) => net::read_key(&path)?,
-                None => crate::sim::key_from_seed(seed),
+                None => sim::key_from_seed(seed),
             };
             let options = SimOptions {
                 seed: Some(seed),
@@ -131,9 +131,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 ..Default::default()
             };
             let summary = if no_recording {
-                crate::sim::simulate_verdict_to_dir(&scenario, &options, &out)?
+                sim::simulate_verdict_to_dir(&scenario, &options, &out)?
             } else {
-                crate::sim::simulate_to_dir(&scenario, &options, &out)?
+                sim::simulate_to_dir(&scenario, &options, &out)?
             };
             print!("{}", summary.verdict());
             println!("wrote {}", out.display());
@@ -145,7 +145,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Run(args) => {
             let out = args.out.clone();
-            let summary = crate::run::run(args)?;
+            let summary = supervisor::run(args)?;
             print!("{}", summary.verdict());
             println!("wrote {}", out.display());
             Ok(if summary.passed() {
@@ -175,15 +175,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
         },
         Command::Check { scenario } => check(&scenario),
         Command::Plant(args) => {
-            crate::plant::run(args)?;
+            plant::run(args)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Record(args) => {
-            crate::recorder::run(args)?;
+            recorder::run(args)?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Replay(args) => Ok(crate::replay::run(args)),
-        Command::Sweep(args) => crate::sweep::main(args),
+        Command::Replay(args) => Ok(replay::run(args)),
+        Command::Sweep(args) => sweep_runner::main(args),
         Command::Keygen { file } => {
             let key = net::generate_key()?;
             net::write_key(&file, &key)?;

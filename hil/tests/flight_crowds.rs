@@ -3,10 +3,10 @@
 //! get round the same wall. Every run must complete with no pair closer than the safe distance
 //! and no UAV within R of the wall on ground truth, within a bounded extra time.
 
-use hil::sim::{SimOptions, simulate};
-use hil::sink::NullSink;
-use hil::summary::Summary;
+use recorder::sink::NullSink;
 use scenario::{Obstacle, RouteMode, Scenario, Uav};
+use sim::{SimOptions, simulate};
+use verdict::summary::Summary;
 
 /// A scenario of `uavs` from Case 4's parameters (15 m, 5 m/s, 75 m range, 1 Hz, full radio).
 fn crowd(name: &str, uavs: Vec<Uav>, obstacles: Vec<Obstacle>, duration_s: f64) -> Scenario {

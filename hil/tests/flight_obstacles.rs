@@ -3,9 +3,9 @@
 //! above the VO takes it round. Each run must complete, never come within R of an obstacle on
 //! ground truth, and arrive within a bounded extra time over the straight line.
 
-use hil::sim::{SimOptions, simulate};
-use hil::sink::NullSink;
+use recorder::sink::NullSink;
 use scenario::{Obstacle, Scenario, Uav};
+use sim::{SimOptions, simulate};
 
 /// Start and goal are this far from the obstacle's centre, on opposite sides (m).
 const RADIUS_M: f64 = 200.0;

@@ -4,10 +4,10 @@
 //! violation on ground truth, and take at most a bounded extra time over the same mission in
 //! still air: the velocity loop cancels the wind instead of flying away with it.
 
-use hil::sim::{SimOptions, simulate};
-use hil::sink::NullSink;
-use hil::summary::Summary;
+use recorder::sink::NullSink;
 use scenario::Scenario;
+use sim::{SimOptions, simulate};
+use verdict::summary::Summary;
 
 /// Allowed time over the still-air run: the wind shifts the encounters, and at Case 4's
 /// crowded targets another encounter can cost a UAV most of a minute (2 m/s from 180°: 188 s

@@ -3,9 +3,9 @@
 //! partners in those passes meet a UAV that no longer answers. The flight controllers hold, then
 //! land the victims; the others keep the safe distance from everyone and finish, so the run passes.
 
-use hil::sim::{SimOptions, simulate};
-use hil::sink::NullSink;
+use recorder::sink::NullSink;
 use scenario::Fault;
+use sim::{SimOptions, simulate};
 
 /// (victims, crash time): each victim is a member of a pass closer than 20 m some 5–15 s later
 /// in the patrol without crashes (107–25600 and 103–111 at 105 s, 102–112 at 102 s, 107–110 at

@@ -285,17 +285,17 @@ fn verify_makes_every_recorded_decision_again_bit_for_bit() {
     target.data = serde_json::to_vec(&json).unwrap();
     let t = target.log_time_ns as f64 * 1e-9;
     let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
-    let report = hil::replay::verify::verify(&messages, &record::read_metadata(&bytes));
+    let report = replay::verify::verify(&messages, &record::read_metadata(&bytes));
     assert_eq!(report.differ, 1, "{}", report.render());
     // The recording says which build made it: this one.
     assert_eq!(report.recorded_by.as_deref(), Some(&report.verified_by[..]));
     let other = vec![(
-        hil::BUILD_METADATA.to_string(),
+        recorder::build::BUILD_METADATA.to_string(),
         [("version", "0.0.9"), ("git_revision", "0123456789ab")]
             .map(|(k, v)| (k.to_string(), v.to_string()))
             .into(),
     )];
-    let elsewhere = hil::replay::verify::verify(&messages, &other);
+    let elsewhere = replay::verify::verify(&messages, &other);
     assert!(
         elsewhere.render().contains("another build"),
         "{}",

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use hil::sim::{SimOptions, key_from_seed, simulate_to_dir};
+use sim::{SimOptions, key_from_seed, simulate_to_dir};
 
 fn out(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hil-verdict-{name}-{}", std::process::id()));
@@ -25,7 +25,7 @@ fn case4() -> scenario::Scenario {
 
 /// The judge of `hil replay` on the recording says what the judge of `hil sim` said.
 fn replayed(dir: &std::path::Path) -> judge::Judgement {
-    let (d, _, _) = hil::replay::diagnose_file(&dir.join("run.mcap"), &Default::default(), false)
+    let (d, _, _) = replay::diagnose_file(&dir.join("run.mcap"), &Default::default(), false)
         .expect("the recording reads");
     d.judgement
 }
@@ -152,6 +152,6 @@ fn a_zero_plant_lag_is_no_lag_not_a_crash() {
     // Found by the random campaign: `lag_s = 0.0` passed `hil check`, then the plant refused it.
     let mut s = scenario::builtin("paper-case3").unwrap();
     s.plant.lag_s = Some(0.0);
-    let summary = hil::sim::simulate(&s, &options(1), &mut hil::sink::NullSink).unwrap();
+    let summary = sim::simulate(&s, &options(1), &mut recorder::sink::NullSink).unwrap();
     assert!(summary.passed(), "{}", summary.verdict());
 }

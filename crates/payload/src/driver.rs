@@ -3,8 +3,7 @@
 //! and sends what the core wants sent.
 
 use std::collections::{BTreeMap, VecDeque};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 use std::sync::mpsc::Receiver;
 use std::time::{Duration, Instant};
 
@@ -58,17 +57,14 @@ fn kind_of(bytes: &[u8]) -> &'static str {
 
 /// Flies until SIGINT or SIGTERM.
 pub fn fly(id: u32, args: &FlyArgs, key: Option<proto::Key>) -> Result<()> {
-    let stop = Arc::new(AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(signal, Arc::clone(&stop)).context("signal handler")?;
-    }
+    let stop = launch::stop_flag()?;
     // Check every address before opening anything.
     let plant_addr = args.plant_addr()?;
     args.radio_addr()?;
     args.groups()?;
     let (radio, inbox) = Radio::open(args)?;
     let link = crate::plant_link::open(&plant_addr, &args.namespace, id, key.clone())?;
-    let core = Payload::new(args.payload_config(id))?;
+    let core = Payload::new(crate::cli::payload_config(args, id))?;
     let mut driver = Driver {
         core,
         link,

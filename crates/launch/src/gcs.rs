@@ -1,0 +1,42 @@
+//! The `gcs` binary's options: parsed by the GCS, written by `hil run`.
+
+use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
+use std::path::PathBuf;
+
+/// Options of the `gcs` binary.
+#[derive(Clone, Debug, PartialEq, clap::Args, serde::Serialize)]
+pub struct GcsArgs {
+    /// Scenario: a built-in name or a TOML file.
+    pub scenario: String,
+    /// GCS → UAV multicast group.
+    #[arg(long)]
+    pub downlink: SocketAddrV4,
+    /// UAV → GCS multicast group.
+    #[arg(long)]
+    pub uplink: SocketAddrV4,
+    /// Interface address of the groups.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub interface: Ipv4Addr,
+    /// Swarm key file.
+    #[arg(long, conflicts_with = "no_key")]
+    pub key: Option<PathBuf>,
+    /// Run without a key (nothing signed: anyone on the LAN can command the swarm).
+    #[arg(long)]
+    pub no_key: bool,
+    /// Sim-time speed of the run.
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f64,
+    /// Give up when sim time passes this (default: the scenario's duration).
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// The recorder: every command also goes over its lossless link.
+    #[arg(long)]
+    pub recorder: Option<SocketAddr>,
+    /// Write the final counters and statuses as JSON here on exit.
+    #[arg(long)]
+    pub counters_out: Option<PathBuf>,
+    /// Take over a swarm already flying (this GCS replaces one that died): listen until every
+    /// UAV's status is heard, then go on with the mission where the statuses say it is.
+    #[arg(long)]
+    pub resume: bool,
+}

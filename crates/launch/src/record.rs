@@ -1,0 +1,35 @@
+//! `hil record`'s options: parsed by the recorder process, written by `hil run`.
+
+use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
+use std::path::PathBuf;
+
+/// Options of `hil record`.
+#[derive(Clone, Debug, PartialEq, clap::Args, serde::Serialize)]
+pub struct RecordArgs {
+    /// Scenario (for the 3-D scene: obstacles and safe distance).
+    pub scenario: String,
+    /// The recorder's own address: TCP for the recorder links, UDP for plain datagrams.
+    #[arg(long)]
+    pub listen: SocketAddr,
+    /// GCS → UAV group to listen to.
+    #[arg(long)]
+    pub downlink: SocketAddrV4,
+    /// UAV → GCS group to listen to.
+    #[arg(long)]
+    pub uplink: SocketAddrV4,
+    /// Interface address of the groups.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub interface: Ipv4Addr,
+    /// The MCAP file to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Swarm key file (datagrams that do not verify are recorded on /net/rejected).
+    #[arg(long, conflicts_with = "no_key")]
+    pub key: Option<PathBuf>,
+    /// Run without a key.
+    #[arg(long)]
+    pub no_key: bool,
+    /// Write the per-topic counts as JSON here on exit.
+    #[arg(long)]
+    pub counters_out: Option<PathBuf>,
+}

@@ -1,0 +1,47 @@
+//! What every process does first: the scenario it was given (a built-in name or a TOML file),
+//! its swarm key (`--key FILE` or an explicit `--no-key`) and the flag SIGINT/SIGTERM set. Every
+//! process — `payload`, `gcs`, `hil plant`, `hil record`, `hil run` — starts the same way.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use anyhow::{Context, Result, bail};
+
+/// A scenario by built-in name, or from a TOML file.
+pub fn load_scenario(name_or_path: &str) -> Result<scenario::Scenario> {
+    if let Some(s) = scenario::builtin(name_or_path) {
+        return Ok(s);
+    }
+    let path = Path::new(name_or_path);
+    if !path.exists() {
+        bail!(
+            "{name_or_path}: no such file and no built-in scenario of that name (built in: {})",
+            scenario::builtin_names().join(", ")
+        );
+    }
+    scenario::load(path).map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// The swarm key from `--key FILE` / `--no-key`: one of them must be given.
+pub fn key_from_args(key: Option<&Path>, no_key: bool) -> Result<Option<proto::Key>> {
+    match (key, no_key) {
+        (Some(path), _) => Ok(Some(net::read_key(path)?)),
+        (None, true) => {
+            tracing::warn!("running WITHOUT a swarm key: nothing is signed or verified");
+            Ok(None)
+        }
+        (None, false) => bail!(
+            "no swarm key: give --key FILE (see `hil keygen` or `payload keygen`) or --no-key"
+        ),
+    }
+}
+
+/// A flag set by SIGINT or SIGTERM.
+pub fn stop_flag() -> Result<Arc<AtomicBool>> {
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, Arc::clone(&stop)).context("signal handler")?;
+    }
+    Ok(stop)
+}
