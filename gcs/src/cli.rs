@@ -39,7 +39,7 @@ pub fn main() -> ExitCode {
 
 fn start(args: GcsArgs) -> Result<bool> {
     let scenario = launch::load_scenario(&args.scenario)?;
-    let key = launch::key_from_args(args.key.as_deref(), args.no_key)?;
+    let key = args.swarm_key.load()?;
     let stop = launch::stop_flag()?;
     run(args, scenario, key, stop)
 }

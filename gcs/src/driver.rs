@@ -210,6 +210,6 @@ fn report_of(event: &GcsEvent) -> Option<(f64, u32, String)> {
         GcsEvent::UavLost { t_s, id, phase } => {
             Some((*t_s, *id, format!("lost in the {phase:?} phase")))
         }
-        _ => None,
+        GcsEvent::PhaseChanged { .. } | GcsEvent::UavBack { .. } | GcsEvent::Resumed { .. } => None,
     }
 }

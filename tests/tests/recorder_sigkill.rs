@@ -22,7 +22,7 @@ fn on_mission_in(path: &std::path::Path, ids: &[u32]) -> Option<f64> {
     for m in &read.messages {
         if let Some(id) = ids
             .iter()
-            .find(|id| m.topic == record::topics::uav_status(id))
+            .find(|id| m.topic == record::topics::uav_status(**id))
             && let Ok(s) = m.json::<proto::uav_to_gcs::UavStatus>()
         {
             modes.insert(*id, s.mode);

@@ -70,7 +70,7 @@ impl Default for Params {
             command_period_s: 0.25,
             max_range_m: 75.0,
             max_height_diff_m: 10.0,
-            obstacle_tau_s: 20.0,
+            obstacle_tau_s: 5.0,
             obstacle_range_m: 100.0,
             variant: Variant::Vo,
             pass_on_right: true,

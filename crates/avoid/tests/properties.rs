@@ -232,7 +232,11 @@ fn priority_decides_the_share_of_avoidance() {
 
 #[test]
 fn static_circle_truncated_cone() {
-    let p = Params::default();
+    // A 20 s horizon: the obstacle 90 m ahead is inside it at full speed.
+    let p = Params {
+        obstacle_tau_s: 20.0,
+        ..Params::default()
+    };
     let obs = Obstacles::new(
         &[ObstacleShape::Circle {
             center: DVec2::new(120.0, 0.0),
@@ -276,6 +280,7 @@ fn static_circle_truncated_cone() {
 fn polygon_cone_is_avoided() {
     let p = Params {
         max_accel_mps2: f64::INFINITY,
+        obstacle_tau_s: 20.0,
         ..Params::default()
     };
     let square = vec![

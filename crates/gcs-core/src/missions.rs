@@ -8,17 +8,7 @@ use crate::timeline::TimelineConfig;
 /// One [`MissionParams`] per UAV of the scenario, all with `mission_id`.
 pub fn missions(scenario: &Scenario, mission_id: u32) -> Vec<MissionParams> {
     let p = &scenario.params;
-    let avoidance = AvoidanceParams {
-        safe_distance_m: p.safe_distance_m,
-        margin_m: p.margin_m,
-        max_speed_mps: p.max_speed_mps,
-        max_accel_mps2: p.max_accel_mps2,
-        max_range_m: p.max_range_m,
-        max_height_diff_m: p.max_height_diff_m,
-        obstacle_tau_s: p.obstacle_tau_s,
-        obstacle_range_m: p.obstacle_range_m,
-        variant: variant_to_wire(&p.variant),
-    };
+    let avoidance = avoidance_to_wire(p);
     let obstacles: Vec<Obstacle> = scenario.obstacles.iter().map(obstacle_to_wire).collect();
     scenario
         .uavs
@@ -47,6 +37,23 @@ pub fn missions(scenario: &Scenario, mission_id: u32) -> Vec<MissionParams> {
         .collect()
 }
 
+/// The scenario's avoidance parameters as the wire carries them (the payload's
+/// `Mission::new` is the other way).
+fn avoidance_to_wire(p: &scenario::Params) -> AvoidanceParams {
+    AvoidanceParams {
+        safe_distance_m: p.safe_distance_m,
+        margin_m: p.margin_m,
+        max_speed_mps: p.max_speed_mps,
+        max_accel_mps2: p.max_accel_mps2,
+        max_range_m: p.max_range_m,
+        max_height_diff_m: p.max_height_diff_m,
+        obstacle_tau_s: p.obstacle_tau_s,
+        obstacle_range_m: p.obstacle_range_m,
+        variant: variant_to_wire(&p.variant),
+    }
+}
+
+/// The wire's variant number (the payload's `variant_from_wire` is the other way).
 fn variant_to_wire(v: &scenario::Variant) -> u8 {
     match v {
         scenario::Variant::Vo => 0,
@@ -54,6 +61,8 @@ fn variant_to_wire(v: &scenario::Variant) -> u8 {
     }
 }
 
+/// A scenario obstacle as the wire carries it (the payload's `obstacle_from_wire` takes it on
+/// to the avoidance).
 fn obstacle_to_wire(o: &scenario::Obstacle) -> Obstacle {
     match o {
         scenario::Obstacle::Circle { center, radius_m } => Obstacle::Circle {
@@ -96,4 +105,68 @@ pub const ACK_TIMEOUT_S: f64 = 30.0;
 /// True when the scenario's timeline brings the UAVs back (recover and land).
 pub fn recovers(scenario: &Scenario) -> bool {
     scenario.gcs.recover_after_patrols.is_some() || scenario.gcs.recover_at_s.is_some()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn obstacles_keep_every_field() {
+        let circle = scenario::Obstacle::Circle {
+            center: [12.5, -7.25],
+            radius_m: 31.0,
+        };
+        assert_eq!(
+            obstacle_to_wire(&circle),
+            Obstacle::Circle {
+                center: [12.5, -7.25],
+                radius_m: 31.0,
+            }
+        );
+        let polygon = scenario::Obstacle::Polygon {
+            vertices: vec![[1.0, 2.0], [30.0, 4.0], [5.0, 60.0], [-7.0, 8.5]],
+        };
+        assert_eq!(
+            obstacle_to_wire(&polygon),
+            Obstacle::Polygon {
+                vertices: vec![[1.0, 2.0], [30.0, 4.0], [5.0, 60.0], [-7.0, 8.5]],
+            }
+        );
+    }
+
+    #[test]
+    fn avoidance_keeps_every_field() {
+        let p = scenario::Params {
+            safe_distance_m: 11.0,
+            margin_m: 2.5,
+            max_speed_mps: 6.0,
+            max_accel_mps2: 1.5,
+            max_range_m: 80.0,
+            max_height_diff_m: 9.0,
+            obstacle_tau_s: 7.0,
+            obstacle_range_m: 120.0,
+            variant: scenario::Variant::Rvo,
+            ..scenario::Params::default()
+        };
+        assert_eq!(
+            avoidance_to_wire(&p),
+            AvoidanceParams {
+                safe_distance_m: 11.0,
+                margin_m: 2.5,
+                max_speed_mps: 6.0,
+                max_accel_mps2: 1.5,
+                max_range_m: 80.0,
+                max_height_diff_m: 9.0,
+                obstacle_tau_s: 7.0,
+                obstacle_range_m: 120.0,
+                variant: 1,
+            }
+        );
+        let vo = scenario::Params {
+            variant: scenario::Variant::Vo,
+            ..p
+        };
+        assert_eq!(avoidance_to_wire(&vo).variant, 0);
+    }
 }

@@ -345,23 +345,23 @@ impl Timeline {
         }
     }
 
+    /// Every UAV not lost is heard from and shows the current phase's command took effect.
+    fn everyone_took_effect(&self) -> bool {
+        let known = self.uavs.values().filter(|v| !v.lost).count();
+        known > 0
+            && self.active().count() == known
+            && self.active().all(|(id, s)| self.took_effect(*id, s))
+    }
+
     fn advance(&mut self, now_s: f64) {
         loop {
             let next = match self.phase {
                 Phase::Done => None,
                 Phase::Land => self.settled_on_the_ground(now_s).then_some(Phase::Done),
-                phase => {
-                    let known = self.uavs.values().filter(|v| !v.lost).count();
-                    let all = known > 0
-                        && self.active().count() == known
-                        && self.active().all(|(id, s)| self.took_effect(*id, s));
-                    all.then_some(match phase {
-                        Phase::Params => Phase::Launch,
-                        Phase::Launch => Phase::StartMission,
-                        Phase::StartMission => Phase::Recover,
-                        _ => Phase::Land,
-                    })
-                }
+                Phase::Params => self.everyone_took_effect().then_some(Phase::Launch),
+                Phase::Launch => self.everyone_took_effect().then_some(Phase::StartMission),
+                Phase::StartMission => self.everyone_took_effect().then_some(Phase::Recover),
+                Phase::Recover => self.everyone_took_effect().then_some(Phase::Land),
             };
             let Some(next) = next else { break };
             self.phase = next;

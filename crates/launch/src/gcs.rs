@@ -17,12 +17,10 @@ pub struct GcsArgs {
     /// Interface address of the groups.
     #[arg(long, default_value = "127.0.0.1")]
     pub interface: Ipv4Addr,
-    /// Swarm key file.
-    #[arg(long, conflicts_with = "no_key")]
-    pub key: Option<PathBuf>,
-    /// Run without a key (nothing signed: anyone on the LAN can command the swarm).
-    #[arg(long)]
-    pub no_key: bool,
+    /// `--key FILE` or `--no-key`.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub swarm_key: crate::KeyArgs,
     /// Sim-time speed of the run.
     #[arg(long, default_value_t = 1.0)]
     pub speed: f64,

@@ -36,12 +36,10 @@ pub struct FlyArgs {
     /// heartbeats and statuses (optional).
     #[arg(long)]
     pub recorder: Option<SocketAddr>,
-    /// Swarm key file (see `payload keygen`).
-    #[arg(long, conflicts_with = "no_key")]
-    pub key: Option<PathBuf>,
-    /// Fly without a key: nothing is signed or verified (a warning is logged).
-    #[arg(long)]
-    pub no_key: bool,
+    /// `--key FILE` or `--no-key`.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub swarm_key: crate::KeyArgs,
     /// Sim-time speed of the run (1 for real boards).
     #[arg(long, default_value_t = 1.0)]
     pub speed: f64,

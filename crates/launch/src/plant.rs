@@ -26,12 +26,10 @@ pub struct PlantArgs {
     /// Sim-time speed (1 for real boards).
     #[arg(long, default_value_t = 1.0)]
     pub speed: f64,
-    /// Swarm key file.
-    #[arg(long, conflicts_with = "no_key")]
-    pub key: Option<PathBuf>,
-    /// Run without a key.
-    #[arg(long)]
-    pub no_key: bool,
+    /// `--key FILE` or `--no-key`.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub swarm_key: crate::KeyArgs,
     /// Overrides the scenario's seed.
     #[arg(long)]
     pub seed: Option<u64>,

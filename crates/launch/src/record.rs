@@ -23,12 +23,10 @@ pub struct RecordArgs {
     /// The MCAP file to write.
     #[arg(long)]
     pub out: PathBuf,
-    /// Swarm key file (datagrams that do not verify are recorded on /net/rejected).
-    #[arg(long, conflicts_with = "no_key")]
-    pub key: Option<PathBuf>,
-    /// Run without a key.
-    #[arg(long)]
-    pub no_key: bool,
+    /// `--key FILE` or `--no-key`.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub swarm_key: crate::KeyArgs,
     /// Write the per-topic counts as JSON here on exit.
     #[arg(long)]
     pub counters_out: Option<PathBuf>,

@@ -2,7 +2,7 @@
 //! its swarm key (`--key FILE` or an explicit `--no-key`) and the flag SIGINT/SIGTERM set. Every
 //! process — `payload`, `gcs`, `hil plant`, `hil record`, `hil run` — starts the same way.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
@@ -23,17 +23,39 @@ pub fn load_scenario(name_or_path: &str) -> Result<scenario::Scenario> {
     scenario::load(path).map_err(|e| anyhow::anyhow!("{e}"))
 }
 
-/// The swarm key from `--key FILE` / `--no-key`: one of them must be given.
-pub fn key_from_args(key: Option<&Path>, no_key: bool) -> Result<Option<proto::Key>> {
-    match (key, no_key) {
-        (Some(path), _) => Ok(Some(net::read_key(path)?)),
-        (None, true) => {
-            tracing::warn!("running WITHOUT a swarm key: nothing is signed or verified");
-            Ok(None)
+/// `--key FILE` or `--no-key`: every process is given one of them.
+#[derive(Clone, Debug, PartialEq, clap::Args, serde::Serialize)]
+pub struct KeyArgs {
+    /// Swarm key file (see `hil keygen` or `payload keygen`).
+    #[arg(long, conflicts_with = "no_key")]
+    pub key: Option<PathBuf>,
+    /// Run without a key: nothing is signed or verified (a warning is logged), so anyone on
+    /// the network can command the swarm.
+    #[arg(long)]
+    pub no_key: bool,
+}
+
+impl KeyArgs {
+    /// The key in `path`.
+    pub fn file(path: PathBuf) -> Self {
+        Self {
+            key: Some(path),
+            no_key: false,
         }
-        (None, false) => bail!(
-            "no swarm key: give --key FILE (see `hil keygen` or `payload keygen`) or --no-key"
-        ),
+    }
+
+    /// The key, `None` for `--no-key`; neither given is an error.
+    pub fn load(&self) -> Result<Option<proto::Key>> {
+        match (&self.key, self.no_key) {
+            (Some(path), _) => Ok(Some(net::read_key(path)?)),
+            (None, true) => {
+                tracing::warn!("running WITHOUT a swarm key: nothing is signed or verified");
+                Ok(None)
+            }
+            (None, false) => bail!(
+                "no swarm key: give --key FILE (see `hil keygen` or `payload keygen`) or --no-key"
+            ),
+        }
     }
 }
 

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Command, FromArgMatches};
 use launch::payload::GcsSilence;
-use launch::{FlyArgs, GcsArgs, PlantArgs, RecordArgs, to_argv};
+use launch::{FlyArgs, GcsArgs, KeyArgs, PlantArgs, RecordArgs, to_argv};
 
 fn parsed<T: Args + FromArgMatches>(argv: &[String]) -> T {
     let command = T::augment_args(Command::new("child").no_binary_name(true));
@@ -20,6 +20,13 @@ fn parsed<T: Args + FromArgMatches>(argv: &[String]) -> T {
 fn round_trips<T: Args + FromArgMatches + serde::Serialize + PartialEq + Debug>(options: T) {
     let argv = to_argv(&options).unwrap();
     assert_eq!(parsed::<T>(&argv), options, "argv {argv:?}");
+}
+
+fn no_key() -> KeyArgs {
+    KeyArgs {
+        key: None,
+        no_key: true,
+    }
 }
 
 fn addr(port: u16) -> SocketAddr {
@@ -41,8 +48,7 @@ fn payload_options_round_trip_set_and_unset() {
         uplink: Some(group(20004)),
         interface: Ipv4Addr::new(10, 0, 0, 7),
         recorder: Some(addr(20002)),
-        key: Some(PathBuf::from("/tmp/run dir/swarm.key")),
-        no_key: false,
+        swarm_key: KeyArgs::file(PathBuf::from("/tmp/run dir/swarm.key")),
         speed: 12.5,
         // Not a short decimal: the argv carries every bit.
         arrival_radius_m: 0.1 + 0.2,
@@ -52,8 +58,7 @@ fn payload_options_round_trip_set_and_unset() {
     round_trips(full.clone());
     round_trips(FlyArgs {
         recorder: None,
-        key: None,
-        no_key: true,
+        swarm_key: no_key(),
         counters_out: None,
         gcs_silence: GcsSilence::Hold,
         ..full
@@ -67,8 +72,7 @@ fn gcs_options_round_trip() {
         downlink: group(21003),
         uplink: group(21004),
         interface: Ipv4Addr::LOCALHOST,
-        key: Some(PathBuf::from("k")),
-        no_key: false,
+        swarm_key: KeyArgs::file(PathBuf::from("k")),
         speed: 20.0,
         duration_s: Some(123.25),
         recorder: Some(addr(21002)),
@@ -77,8 +81,7 @@ fn gcs_options_round_trip() {
     };
     round_trips(full.clone());
     round_trips(GcsArgs {
-        key: None,
-        no_key: true,
+        swarm_key: no_key(),
         duration_s: None,
         recorder: None,
         resume: false,
@@ -96,8 +99,7 @@ fn plant_options_round_trip_with_a_list() {
         bridge_uavs: vec![102, 103, 25_600],
         recorder: Some(addr(22002)),
         speed: 1.0,
-        key: Some(PathBuf::from("swarm.key")),
-        no_key: false,
+        swarm_key: KeyArgs::file(PathBuf::from("swarm.key")),
         seed: Some(u64::MAX),
         counters_out: Some(PathBuf::from("plant.json")),
     };
@@ -120,8 +122,7 @@ fn recorder_options_round_trip() {
         uplink: group(23004),
         interface: Ipv4Addr::LOCALHOST,
         out: PathBuf::from("out/run/run.mcap"),
-        key: None,
-        no_key: true,
+        swarm_key: no_key(),
         counters_out: None,
     });
 }
@@ -137,8 +138,7 @@ fn a_path_that_is_not_text_is_an_error_not_a_wrong_flag() {
         uplink: group(23004),
         interface: Ipv4Addr::LOCALHOST,
         out: PathBuf::from("run.mcap"),
-        key: Some(bad),
-        no_key: false,
+        swarm_key: KeyArgs::file(bad),
         counters_out: None,
     };
     assert!(to_argv(&options).is_err());

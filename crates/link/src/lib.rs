@@ -2,11 +2,12 @@
 //! velocity commands back (4 Hz).
 //!
 //! One pair of traits, [`PayloadLink`] and [`PlantEndpoint`], and three implementations that pass
-//! one conformance suite (`tests/conformance.rs`):
+//! one conformance suite (`tests/conformance/`):
 //! - [`shm`]: iceoryx2 shared memory between processes on one machine; the payload sleeps in an
 //!   iceoryx2 `Listener` until the plant notifies a new sample, never polling;
 //! - [`udp`]: the plant bridge for a payload on a remote board;
-//! - [`mem`]: in one process, for tests and `hil sim`.
+//! - [`mem`]: in one process, for the conformance suite and the benches (`hil sim` does not use
+//!   the link at all).
 //!
 //! Semantics, the same for all three:
 //! - state samples are a "latest value": a read returns the newest sample that arrived since the
@@ -18,8 +19,13 @@
 //!   (called by `hil run` before it starts) removes what ended runs' crashed or killed processes
 //!   left behind, never touching a live run's namespace.
 //!
-//! A payload binary takes its transport as a [`LinkSpec`] (`shm:<namespace>` or
-//! `udp:<host>:<port>`); the recorder observes a shared-memory link with [`shm::ShmTap`].
+//! [`StateSample`] and [`VelocityCommand`] are the link's own `repr(C)` types, proto's
+//! `plant_to_uav::StateSample` and `uav_to_plant::VelocityCommand` plus a `seq`; convert with
+//! their `from_wire` and `to_wire`, never field by field.
+//!
+//! A payload opens its side itself ([`shm::ShmPayloadLink::open`] or
+//! [`udp::UdpPayloadLink::connect`], as its `--plant` option says); nothing else reads the link:
+//! the plant copies the samples and commands to the recorder over the recorder's own link.
 //!
 //! ```
 //! use std::time::Duration;
@@ -44,14 +50,11 @@ mod error;
 pub mod mem;
 mod namespace;
 pub mod shm;
-mod spec;
-mod tap;
 mod types;
 pub mod udp;
 
 pub use error::{CleanupError, LinkError, NamespaceError, OpenError};
 pub use namespace::{Namespace, cleanup_dead_nodes, namespaces_on_disk};
-pub use spec::{LinkSpec, SpecError};
 pub use types::{StateSample, VelocityCommand};
 
 /// Counters of one end of a link, for the run summary and diagnostics.

@@ -24,14 +24,12 @@ use crate::{
 /// and a driver may move them to another thread (plain `ipc::Service` ports are `!Send`).
 pub(crate) type Svc = ipc_threadsafe::Service;
 
-pub use crate::tap::ShmTap;
-
 /// Samples a subscriber keeps before the oldest is overwritten. State samples are read as
 /// "latest wins", so this only bounds how many are counted as superseded per read.
 pub const STATE_QUEUE_DEPTH: usize = 4;
 /// Commands the plant side keeps before the oldest is overwritten: 4 s of commands at 4 Hz.
 pub const COMMAND_QUEUE_DEPTH: usize = 16;
-/// Subscribers per service: the link's own receiver plus a recorder and a spare.
+/// Subscribers per service: the link's own receiver, and spares.
 const MAX_SUBSCRIBERS: usize = 4;
 
 /// Payload side of one UAV's link over iceoryx2.
@@ -233,7 +231,7 @@ impl PlantEndpoint for ShmPlantEndpoint {
 /// Sweeps the namespace when an endpoint is dropped: the last endpoint of a run removes the
 /// files iceoryx2 leaves behind even after a clean shutdown.
 #[derive(Debug)]
-pub(crate) struct Sweep(pub(crate) Namespace);
+struct Sweep(Namespace);
 
 impl Drop for Sweep {
     fn drop(&mut self) {
@@ -241,7 +239,7 @@ impl Drop for Sweep {
     }
 }
 
-pub(crate) fn node(ns: &Namespace, role: &str) -> Result<Node<Svc>, OpenError> {
+fn node(ns: &Namespace, role: &str) -> Result<Node<Svc>, OpenError> {
     let name = NodeName::new(&format!("{ns}/{role}")).map_err(|e| OpenError::Iceoryx {
         what: "node name",
         service: String::new(),
@@ -266,7 +264,7 @@ type Services<T> = (
     event::PortFactory<Svc>,
 );
 
-pub(crate) fn state_services(
+fn state_services(
     node: &Node<Svc>,
     ns: &Namespace,
     id: u32,
@@ -274,7 +272,7 @@ pub(crate) fn state_services(
     services(node, &ns.state_service(id), STATE_QUEUE_DEPTH, 0)
 }
 
-pub(crate) fn cmd_services(
+fn cmd_services(
     node: &Node<Svc>,
     ns: &Namespace,
     id: u32,
@@ -312,7 +310,7 @@ fn services<T: std::fmt::Debug + ZeroCopySend + 'static>(
     Ok((pubsub, ev))
 }
 
-pub(crate) fn port_err(what: &'static str, service: &str, e: impl std::fmt::Debug) -> OpenError {
+fn port_err(what: &'static str, service: &str, e: impl std::fmt::Debug) -> OpenError {
     OpenError::Iceoryx {
         what,
         service: service.to_owned(),
@@ -320,14 +318,14 @@ pub(crate) fn port_err(what: &'static str, service: &str, e: impl std::fmt::Debu
     }
 }
 
-pub(crate) fn drain(listener: &Listener<Svc>) -> Result<(), LinkError> {
+fn drain(listener: &Listener<Svc>) -> Result<(), LinkError> {
     listener
         .try_wait(|_| {})
         .map(|_| ())
         .map_err(|e| LinkError::Receive(format!("{e:?}")))
 }
 
-pub(crate) fn wait(listener: &Listener<Svc>, timeout: Duration) -> Result<(), LinkError> {
+fn wait(listener: &Listener<Svc>, timeout: Duration) -> Result<(), LinkError> {
     use iceoryx2::port::listener::ListenerWaitError;
     match listener.timed_wait(|_| {}, timeout) {
         Ok(_) => Ok(()),

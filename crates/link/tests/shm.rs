@@ -75,48 +75,6 @@ fn endpoints_can_move_between_threads() {
 }
 
 #[test]
-fn tap_sees_every_sample_and_command() {
-    use link::VelocityCommand;
-    let ns = Namespace::unique();
-    let mut plant = ShmPlantEndpoint::create(&ns, 9).unwrap();
-    let mut payload = ShmPayloadLink::open(&ns, 9).unwrap();
-    let mut tap = link::shm::ShmTap::open(&ns, 9).unwrap();
-    for seq in 1..=3 {
-        plant.publish_state(&sample(seq)).unwrap();
-    }
-    let cmd = VelocityCommand {
-        t_s: 0.3,
-        velocity: [1.0, 0.0, 0.0],
-        seq: 1,
-    };
-    payload.send_command(&cmd).unwrap();
-    tap.wait(WATCHDOG).unwrap();
-    let mut seen = Vec::new();
-    while let Some(s) = tap.try_recv_state().unwrap() {
-        seen.push(s.seq);
-    }
-    assert_eq!(
-        seen,
-        [1, 2, 3],
-        "the tap sees each sample, not only the latest"
-    );
-    assert_eq!(tap.try_recv_command().unwrap(), Some(cmd));
-    // The payload still gets its latest sample: the tap takes nothing away.
-    assert_eq!(payload.try_recv_state().unwrap(), Some(sample(3)));
-    assert_eq!(plant.try_recv_command().unwrap(), Some(cmd));
-}
-
-#[test]
-fn payload_opened_from_a_spec_string_works() {
-    let ns = Namespace::unique();
-    let mut plant = ShmPlantEndpoint::create(&ns, 12).unwrap();
-    let spec: link::LinkSpec = format!("shm:{ns}").parse().unwrap();
-    let mut payload = spec.open_payload(12, None).unwrap();
-    plant.publish_state(&sample(1)).unwrap();
-    assert_eq!(payload.wait_state(WATCHDOG).unwrap(), Some(sample(1)));
-}
-
-#[test]
 fn the_namespace_files_are_private_to_the_user() {
     use std::os::unix::fs::PermissionsExt;
     let ns = Namespace::unique();

@@ -1,17 +1,15 @@
-//! A scenario's settings as each model takes them: the plant and the air (world), the judge,
-//! the avoidance's obstacles and the payloads' faults, for `hil sim`, `hil plant` and the
-//! verdict alike.
+//! A scenario's settings as each model takes them: the plant and the air (world), the judge and
+//! the payloads' faults, for `hil sim`, `hil plant` and the verdict alike.
 
 use std::collections::BTreeMap;
 
 use anyhow::{Context, Result};
-use glam::DVec2;
 use scenario::Scenario;
 
 /// A UAV counts as landed at its launch point within this horizontal distance (m).
 pub const LANDING_TOLERANCE_M: f64 = 10.0;
-/// A UAV at most this high is on the ground (m), as the payload's `ground_height_m`.
-pub const GROUND_HEIGHT_M: f64 = 0.2;
+/// A UAV at most this high is on the ground (m): the payload's own default `ground_height_m`.
+pub use payload_core::GROUND_HEIGHT_M;
 
 /// The plant model of a scenario.
 pub fn plant_config(scenario: &Scenario, seed: u64) -> world::PlantConfig {
@@ -29,10 +27,9 @@ pub fn plant_config(scenario: &Scenario, seed: u64) -> world::PlantConfig {
     }
 }
 
-/// The air (radio link) model of a scenario: its network and its faults.
-pub fn air_config(scenario: &Scenario, seed: u64) -> world::AirConfig {
-    let n = &scenario.network;
-    let topology = match &n.topology {
+/// The scenario's link topology as the air model takes it.
+pub fn topology(t: &scenario::Topology) -> world::Topology {
+    match t {
         scenario::Topology::Full => world::Topology::Full,
         scenario::Topology::Range { range_m } => world::Topology::Range { range_m: *range_m },
         scenario::Topology::Ring => world::Topology::Ring,
@@ -43,7 +40,13 @@ pub fn air_config(scenario: &Scenario, seed: u64) -> world::AirConfig {
         scenario::Topology::Explicit { edges } => world::Topology::Explicit {
             edges: edges.iter().map(|[a, b]| (*a, *b)).collect(),
         },
-    };
+    }
+}
+
+/// The air (radio link) model of a scenario: its network and its faults.
+pub fn air_config(scenario: &Scenario, seed: u64) -> world::AirConfig {
+    let n = &scenario.network;
+    let topology = topology(&n.topology);
     let mut outages = Vec::new();
     let mut faults = Vec::new();
     for f in &scenario.faults {
@@ -156,24 +159,6 @@ pub fn judge_config(scenario: &Scenario) -> judge::JudgeConfig {
         .collect();
     c.payload_crashes = payload_crashes(scenario).into_iter().collect();
     c
-}
-
-/// The scenario's obstacles, preprocessed (for clearance measurements).
-pub fn obstacles(scenario: &Scenario) -> Result<avoid::Obstacles> {
-    let shapes: Vec<avoid::ObstacleShape> = scenario
-        .obstacles
-        .iter()
-        .map(|o| match o {
-            scenario::Obstacle::Circle { center, radius_m } => avoid::ObstacleShape::Circle {
-                center: DVec2::from(*center),
-                radius_m: *radius_m,
-            },
-            scenario::Obstacle::Polygon { vertices } => avoid::ObstacleShape::Polygon {
-                vertices: vertices.iter().map(|v| DVec2::from(*v)).collect(),
-            },
-        })
-        .collect();
-    avoid::Obstacles::new(&shapes, &avoid::Params::default()).context("scenario obstacles")
 }
 
 /// The air's drop reason as the wire reports it.

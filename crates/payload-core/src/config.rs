@@ -18,6 +18,10 @@ pub enum GcsSilencePolicy {
     Recover,
 }
 
+/// At most this high the UAV counts as on the ground (m): the default of
+/// [`PayloadConfig::ground_height_m`], and the height the harness's judge uses too.
+pub const GROUND_HEIGHT_M: f64 = 0.2;
+
 /// Board-side settings of one payload (not sent by the GCS).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PayloadConfig {
@@ -52,7 +56,7 @@ impl PayloadConfig {
             ),
             plant_stale_s: 1.0,
             arrival_radius_m: 5.0,
-            ground_height_m: 0.2,
+            ground_height_m: GROUND_HEIGHT_M,
             altitude_tolerance_m: 1.0,
             gcs_silence: GcsSilencePolicy::default(),
             gains: Gains::default(),

@@ -435,7 +435,9 @@ impl Payload {
                     self.set_mode(now_s, M::Launch);
                     true
                 }
-                _ => ignore(self, "launch: not on the ground"),
+                M::Launch | M::Mission | M::Recover | M::Land | M::Hold | M::Failsafe => {
+                    ignore(self, "launch: not on the ground")
+                }
             },
             Command::StartMission => match (self.mode, self.mission.is_some()) {
                 (_, false) => ignore(self, "start mission: no mission received"),
@@ -443,14 +445,18 @@ impl Payload {
                     self.set_mode(now_s, M::Mission);
                     true
                 }
-                _ => ignore(self, "start mission: not airborne"),
+                (M::Ground | M::Recover | M::Land | M::Landed | M::Failsafe, true) => {
+                    ignore(self, "start mission: not airborne")
+                }
             },
             Command::Recover => match self.mode {
                 M::Launch | M::Mission | M::Hold => {
                     self.set_mode(now_s, M::Recover);
                     true
                 }
-                _ => ignore(self, "recover: not flying"),
+                M::Ground | M::Recover | M::Land | M::Landed | M::Failsafe => {
+                    ignore(self, "recover: not flying")
+                }
             },
             Command::Land if self.airborne() && self.mode != M::Failsafe => {
                 self.land_point = self.position().truncate();
@@ -463,7 +469,7 @@ impl Payload {
                     self.suspend(now_s, M::Hold);
                     true
                 }
-                _ => ignore(self, "hold: not flying"),
+                M::Ground | M::Landed | M::Hold | M::Failsafe => ignore(self, "hold: not flying"),
             },
             Command::Resume => match self.mode {
                 M::Hold => {
@@ -471,7 +477,13 @@ impl Payload {
                     self.set_mode(now_s, back);
                     true
                 }
-                _ => ignore(self, "resume: not holding"),
+                M::Ground
+                | M::Launch
+                | M::Mission
+                | M::Recover
+                | M::Land
+                | M::Landed
+                | M::Failsafe => ignore(self, "resume: not holding"),
             },
             // Handled in `handle_gcs`: it only says the GCS is alive.
             Command::KeepAlive => true,
@@ -503,7 +515,13 @@ impl Payload {
             UavMode::Land if settled => {
                 self.set_mode(now_s, UavMode::Landed);
             }
-            _ => {}
+            // Nothing moves these on by where the UAV is (Launch climbs in `tick`).
+            UavMode::Land
+            | UavMode::Ground
+            | UavMode::Launch
+            | UavMode::Landed
+            | UavMode::Hold
+            | UavMode::Failsafe => {}
         }
     }
 
@@ -531,7 +549,7 @@ impl Payload {
             GcsSilencePolicy::Continue => {}
             GcsSilencePolicy::Hold if flying => self.suspend(now_s, UavMode::Hold),
             GcsSilencePolicy::Recover if flying => self.set_mode(now_s, UavMode::Recover),
-            _ => {}
+            GcsSilencePolicy::Hold | GcsSilencePolicy::Recover => {}
         }
     }
 
@@ -664,10 +682,9 @@ impl Payload {
             neighbours,
             obstacles: shapes.to_vec(),
         };
-        self.events.push_back(Event::Decision {
-            t_s: now_s,
-            decision: Box::new(decision),
-            inputs: Box::new(inputs),
+        let record = avoid::DecisionRecord {
+            decision,
+            inputs: Some(inputs),
             route: self.steer.map(|s| avoid::RouteState {
                 waypoint: s.waypoint.to_array(),
                 remaining_m: s.remaining_m,
@@ -679,6 +696,10 @@ impl Payload {
                     .for_id()
                     .filter(|_| self.mode == UavMode::Mission),
             }),
+        };
+        self.events.push_back(Event::Decision {
+            t_s: now_s,
+            record: Box::new(record),
         });
         Wanted::Ground(chosen)
     }

@@ -104,7 +104,7 @@ mod roadmap;
 mod route;
 mod velocity_loop;
 
-pub use crate::config::{GcsSilencePolicy, PayloadConfig};
+pub use crate::config::{GROUND_HEIGHT_M, GcsSilencePolicy, PayloadConfig};
 pub use crate::core::{DEFAULT_RATES, Payload, PayloadError};
 pub use crate::guidance::{Gains, along};
 pub use crate::lost::{FleetModel, Hazard, LostNeighbours};

@@ -23,13 +23,10 @@ pub enum Event {
     Decision {
         /// Sim time of the decision.
         t_s: f64,
-        /// The trace of the decision.
-        decision: Box<avoid::Decision>,
-        /// What it was made from (replay makes it again from these).
-        inputs: Box<avoid::DecisionInputs>,
-        /// The route layer's waypoint and progress behind the desired velocity (in Mission
-        /// and Recover; `None` in the other modes).
-        route: Option<avoid::RouteState>,
+        /// The decision as it is recorded: the trace, what it was made from (always there:
+        /// replay makes it again from these) and the route layer's waypoint and progress behind
+        /// the desired velocity (in Mission and Recover; `None` in the other modes).
+        record: Box<avoid::DecisionRecord>,
     },
     /// The route layer planned a route to the goal.
     Route {

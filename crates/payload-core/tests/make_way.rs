@@ -236,7 +236,7 @@ fn the_route_state_says_making_way_only_while_in_mission() {
         events
             .iter()
             .filter_map(|e| match e {
-                Event::Decision { route: Some(r), .. } => Some(r.making_way_for),
+                Event::Decision { record, .. } => record.route.as_ref().map(|r| r.making_way_for),
                 _ => None,
             })
             .collect()

@@ -72,6 +72,6 @@ pub fn run(args: Args) -> Result<()> {
         .init();
     let span = tracing::info_span!("uav", id);
     let _enter = span.enter();
-    let key = launch::key_from_args(fly.key.as_deref(), fly.no_key)?;
+    let key = fly.swarm_key.load()?;
     crate::driver::fly(id, &fly, key)
 }

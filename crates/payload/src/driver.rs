@@ -48,9 +48,7 @@ struct Driver {
 /// What a rejected datagram claims to be, from its unverified body: for the summary's rows.
 fn kind_of(bytes: &[u8]) -> &'static str {
     match proto::decode(bytes) {
-        Ok((_, Message::Heartbeat(_))) => "heartbeat",
-        Ok((_, Message::Gcs(_))) => "gcs_command",
-        Ok(_) => "other",
+        Ok((_, message)) => message.kind().name(),
         Err(_) => "undecodable",
     }
 }
@@ -126,12 +124,7 @@ impl Driver {
         match sample {
             Some(s) => {
                 self.clock.observe(s.t_s);
-                let sample = proto::plant_to_uav::StateSample {
-                    t_s: s.t_s,
-                    position: s.position,
-                    velocity: s.velocity,
-                };
-                self.core.handle_state(s.t_s, sample);
+                self.core.handle_state(s.t_s, s.to_wire());
             }
             None if self.clock.started() => self.core.handle_timeout(self.clock.now_s()),
             None => {}
@@ -185,11 +178,7 @@ impl Driver {
             match tx {
                 Transmit::Command(c) => {
                     self.command_seq += 1;
-                    let command = link::VelocityCommand {
-                        t_s: c.t_s,
-                        velocity: c.velocity,
-                        seq: self.command_seq,
-                    };
+                    let command = link::VelocityCommand::from_wire(self.command_seq, &c);
                     if let Err(e) = self.link.send_command(&command) {
                         tracing::warn!(error = %e, "velocity command not sent");
                     }
@@ -211,17 +200,7 @@ impl Driver {
         }
         while let Some(event) = self.core.poll_event() {
             match event {
-                Event::Decision {
-                    t_s,
-                    decision,
-                    inputs,
-                    route,
-                } => {
-                    let record = avoid::DecisionRecord {
-                        decision: *decision,
-                        inputs: Some(*inputs),
-                        route,
-                    };
+                Event::Decision { t_s, record } => {
                     let trace = proto::uav_to_recorder::DecisionTrace {
                         t_s,
                         json: serde_json::to_string(&record)?,

@@ -56,7 +56,7 @@ pub struct PlantCounters {
 pub fn run(args: launch::PlantArgs) -> Result<()> {
     net::check_speed(args.speed).map_err(anyhow::Error::msg)?;
     let scenario = launch::load_scenario(&args.scenario)?;
-    let key = launch::key_from_args(args.key.as_deref(), args.no_key)?;
+    let key = args.swarm_key.load()?;
     let stop = launch::stop_flag()?;
     let seed = args.seed.unwrap_or(scenario.seed);
     // No sweep of dead nodes here: the payloads are starting at this moment, and a node being
@@ -203,12 +203,7 @@ fn publish_states(
             Ok(()) => counters.states_published += 1,
             Err(e) => tracing::warn!(id, error = %e, "state link"),
         }
-        let wire = proto::plant_to_uav::StateSample {
-            t_s: t,
-            position: s.position,
-            velocity: s.velocity,
-        };
-        tap.send(&Message::State(wire), Some(id));
+        tap.send(&Message::State(sample.to_wire()), Some(id));
         let truth = proto::plant_to_recorder::TruthSample {
             t_s: t,
             position: truth.position,
@@ -248,11 +243,7 @@ fn drain_commands(
                     last_command_s.insert(id, (t, Instant::now()));
                     pacer.commanded(id, c.t_s, t);
                     if world.submit_command(id, c.velocity, c.t_s).is_ok() {
-                        let cmd = proto::uav_to_plant::VelocityCommand {
-                            t_s: c.t_s,
-                            velocity: c.velocity,
-                        };
-                        tap.send(&Message::Command(cmd), Some(id));
+                        tap.send(&Message::Command(c.to_wire()), Some(id));
                     }
                 }
                 Ok(None) => break,

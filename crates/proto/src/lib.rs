@@ -126,16 +126,17 @@ impl Kind {
         Kind::ALL.into_iter().find(|k| *k as u8 == b)
     }
 
-    /// A short lowercase name (for topics and logs).
+    /// Its name in the summary's message counts and in the processes' counters (`velocity_command`
+    /// for [`Kind::Command`], `gcs_command` for [`Kind::Gcs`], `air_delivery` for [`Kind::Air`]).
     pub fn name(self) -> &'static str {
         match self {
-            Kind::Gcs => "gcs",
+            Kind::Gcs => "gcs_command",
             Kind::Heartbeat => "heartbeat",
             Kind::Status => "status",
             Kind::State => "state",
-            Kind::Command => "command",
+            Kind::Command => "velocity_command",
             Kind::BridgeHello => "bridge_hello",
-            Kind::Air => "air",
+            Kind::Air => "air_delivery",
             Kind::Decision => "decision",
             Kind::Truth => "truth",
         }

@@ -17,7 +17,14 @@ pub(crate) fn validate(sender: u32, msg: &Message) -> Result<(), Invalid> {
             }
             match &c.command {
                 Command::Params(p) => mission(p),
-                _ => Ok(()),
+                // Commands without a body to check.
+                Command::Launch
+                | Command::StartMission
+                | Command::Recover
+                | Command::Land
+                | Command::Hold
+                | Command::Resume
+                | Command::KeepAlive => Ok(()),
             }
         }
         Message::Heartbeat(hb) => heartbeat(sender, hb),

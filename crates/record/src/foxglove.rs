@@ -40,8 +40,8 @@ pub enum ObstacleShape2d {
     Circle {
         /// Centre `[x, y]`.
         center: [f64; 2],
-        /// Radius.
-        radius: f64,
+        /// Radius, metres.
+        radius_m: f64,
     },
     /// A polygon: drawn as a closed line loop on the ground.
     Polygon {
@@ -162,12 +162,12 @@ pub fn scene_update<I: std::fmt::Display>(
         let mut e = entity(t_ns, format!("obstacle/{i}"));
         let grey = color(0.6, 0.6, 0.6, 0.8);
         match obstacle {
-            ObstacleShape2d::Circle { center, radius } => push(
+            ObstacleShape2d::Circle { center, radius_m } => push(
                 &mut e,
                 "cylinders",
                 json!({
                     "pose": pose([center[0], center[1], OBSTACLE_HEIGHT_M / 2.0]),
-                    "size": vec3([2.0 * radius, 2.0 * radius, OBSTACLE_HEIGHT_M]),
+                    "size": vec3([2.0 * radius_m, 2.0 * radius_m, OBSTACLE_HEIGHT_M]),
                     "bottom_scale": 1.0,
                     "top_scale": 1.0,
                     "color": grey,

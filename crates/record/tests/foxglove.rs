@@ -97,7 +97,7 @@ fn scene_update_matches_the_schema() {
     let obstacles = [
         ObstacleShape2d::Circle {
             center: [10.0, -5.0],
-            radius: 8.0,
+            radius_m: 8.0,
         },
         ObstacleShape2d::Polygon {
             vertices: vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]],

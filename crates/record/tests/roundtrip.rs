@@ -30,7 +30,7 @@ fn messages_round_trip_with_encodings_and_schemas() {
         let i = i as u64;
         assert_eq!(m.log_time_ns, i * 100_000_000);
         if i.is_multiple_of(2) {
-            assert_eq!(m.topic, topics::plant_state(100 + i % 3));
+            assert_eq!(m.topic, topics::plant_state(100 + (i % 3) as u32));
             assert_eq!(m.encoding, JSON_ENCODING);
             assert_eq!(m.schema_name.as_deref(), Some("swarm.PlantState"));
             assert_eq!(m.json::<State>().unwrap(), state(i));

@@ -32,17 +32,6 @@ struct RejectedRecord<'a> {
     count: u64,
 }
 
-/// A decision as recorded on `/uav/<id>/decision`: the fields of `avoid::DecisionRecord`.
-#[derive(Serialize)]
-struct DecisionOut<'a> {
-    #[serde(flatten)]
-    decision: &'a avoid::Decision,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    inputs: Option<&'a avoid::DecisionInputs>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    route: Option<&'a avoid::RouteState>,
-}
-
 /// The run's scenario, as TOML, at log time 0.
 #[derive(Serialize, serde::Deserialize)]
 pub struct ScenarioRecord<'a> {
@@ -53,7 +42,20 @@ pub struct ScenarioRecord<'a> {
 }
 
 /// Topic of the [`ScenarioRecord`].
-pub const SCENARIO_TOPIC: &str = "/run/scenario";
+pub const SCENARIO_TOPIC: &str = record::topics::RUN_SCENARIO;
+
+/// A scenario obstacle as the Foxglove scene draws it.
+pub fn foxglove_obstacle(o: &scenario::Obstacle) -> ObstacleShape2d {
+    match o {
+        scenario::Obstacle::Circle { center, radius_m } => ObstacleShape2d::Circle {
+            center: *center,
+            radius_m: *radius_m,
+        },
+        scenario::Obstacle::Polygon { vertices } => ObstacleShape2d::Polygon {
+            vertices: vertices.clone(),
+        },
+    }
+}
 
 const TF_PERIOD_NS: u64 = 100_000_000;
 const SCENE_PERIOD_NS: u64 = 1_000_000_000;
@@ -62,19 +64,7 @@ impl<W: Write + Seek> McapSink<W> {
     /// A sink writing to `recorder`; the scene shows `obstacles` and each UAV's safe-distance
     /// circle (radius = half the pair safe distance, so two circles touch at the safe distance).
     pub fn new(recorder: Recorder<W>, scenario: &scenario::Scenario) -> Self {
-        let obstacles = scenario
-            .obstacles
-            .iter()
-            .map(|o| match o {
-                scenario::Obstacle::Circle { center, radius_m } => ObstacleShape2d::Circle {
-                    center: *center,
-                    radius: *radius_m,
-                },
-                scenario::Obstacle::Polygon { vertices } => ObstacleShape2d::Polygon {
-                    vertices: vertices.clone(),
-                },
-            })
-            .collect();
+        let obstacles = scenario.obstacles.iter().map(foxglove_obstacle).collect();
         let mut sink = Self {
             recorder,
             positions: BTreeMap::new(),
@@ -259,21 +249,12 @@ impl<W: Write + Seek> Sink for McapSink<W> {
                 t_ns,
                 report,
             ),
-            Recorded::Decision {
-                id,
-                decision,
-                inputs,
-                route,
-            } => self.json(
+            Recorded::Decision { id, record } => self.json(
                 &topics::uav_decision(id),
                 schemas::DECISION.0,
                 &schemas::DECISION.1,
                 t_ns,
-                &DecisionOut {
-                    decision,
-                    inputs,
-                    route,
-                },
+                record,
             ),
             Recorded::Rejected {
                 receiver,

@@ -34,7 +34,7 @@ enum Inbound {
 /// Records until SIGINT/SIGTERM, then finishes the file properly.
 pub fn run(args: launch::RecordArgs) -> Result<()> {
     let scenario = launch::load_scenario(&args.scenario)?;
-    let key = launch::key_from_args(args.key.as_deref(), args.no_key)?;
+    let key = args.swarm_key.load()?;
     let stop = launch::stop_flag()?;
     let (tx, inbox) = net::receive_queue();
     let listener = std::net::TcpListener::bind(args.listen)
@@ -254,15 +254,7 @@ impl Decoder {
             Message::Air(report) => sink.record(t, Recorded::Air(report)),
             Message::Decision(trace) => {
                 match serde_json::from_str::<avoid::DecisionRecord>(&trace.json) {
-                    Ok(r) => sink.record(
-                        trace.t_s,
-                        Recorded::Decision {
-                            id,
-                            decision: &r.decision,
-                            inputs: r.inputs.as_ref(),
-                            route: r.route.as_ref(),
-                        },
-                    ),
+                    Ok(r) => sink.record(trace.t_s, Recorded::Decision { id, record: &r }),
                     Err(e) => tracing::warn!(id, error = %e, "decision trace does not parse"),
                 }
             }

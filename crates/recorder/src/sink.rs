@@ -66,12 +66,10 @@ pub enum Recorded<'a> {
     Decision {
         /// UAV id.
         id: u32,
-        /// The trace.
-        decision: &'a avoid::Decision,
-        /// What it was made from (`None`: not known, e.g. a board without inputs).
-        inputs: Option<&'a avoid::DecisionInputs>,
-        /// The route layer's state behind it (`None`: not following a route, or not known).
-        route: Option<&'a avoid::RouteState>,
+        /// The decision as recorded on `/uav/<id>/decision`: the trace, what it was made from
+        /// (`None`: not known, e.g. a board without inputs) and the route layer's state behind
+        /// it (`None`: not following a route, or not known).
+        record: &'a avoid::DecisionRecord,
     },
     /// A datagram a receiver rejected (forged, replayed, malformed...).
     Rejected {

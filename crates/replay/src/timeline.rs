@@ -8,6 +8,7 @@ use proto::gcs_to_uav::{Command, GcsCommand};
 use proto::plant_to_uav::StateSample;
 use proto::uav_to_uav::Heartbeat;
 use record::RecordedMessage;
+use record::topics::Topic;
 
 /// The parts of a recorded decision the replay reads (the inputs are for `--verify`).
 #[derive(serde::Deserialize)]
@@ -52,52 +53,52 @@ impl Timeline {
         for m in messages {
             let at = m.log_time_ns as f64 * 1e-9;
             t.end_s = t.end_s.max(at);
-            if m.topic == record::topics::AIR_DELIVERY {
-                match m.json::<AirReport>() {
-                    Ok(r) => t.air.push(r),
-                    Err(_) => t.bad(&m.topic),
-                }
-                continue;
-            }
-            if m.topic == record::topics::GCS_COMMAND {
-                match m.json::<GcsCommand>() {
-                    Ok(c) if matches!(c.command, Command::Recover) => {
-                        t.recover_at_s = Some(t.recover_at_s.map_or(at, |r: f64| r.min(at)));
-                    }
-                    Ok(_) => {}
-                    Err(_) => t.bad(&m.topic),
-                }
-                continue;
-            }
-            let Some(id) = verdict::analysis::uav_of(&m.topic) else {
+            let Some(topic) = Topic::parse(&m.topic) else {
                 continue;
             };
-            let ok = if m.topic.starts_with("/plant/") && m.topic.ends_with("/truth") {
-                m.json()
+            let ok = match topic {
+                Topic::AirDelivery => m.json::<AirReport>().map(|r| t.air.push(r)).is_ok(),
+                Topic::GcsCommand => m
+                    .json::<GcsCommand>()
+                    .map(|c| {
+                        if matches!(c.command, Command::Recover) {
+                            t.recover_at_s = Some(t.recover_at_s.map_or(at, |r: f64| r.min(at)));
+                        }
+                    })
+                    .is_ok(),
+                Topic::PlantTruth(id) => m
+                    .json()
                     .map(|s| t.states.entry(id).or_default().push((at, s)))
-                    .is_ok()
-            } else if m.topic.starts_with("/plant/") && m.topic.ends_with("/state") {
-                m.json()
+                    .is_ok(),
+                Topic::PlantState(id) => m
+                    .json()
                     .map(|s| t.reported.entry(id).or_default().push((at, s)))
-                    .is_ok()
-            } else if m.topic.ends_with("/heartbeat") {
-                m.json()
+                    .is_ok(),
+                Topic::UavHeartbeat(id) => m
+                    .json()
                     .map(|h| t.heartbeats.entry(id).or_default().push((at, h)))
-                    .is_ok()
-            } else if m.topic.ends_with("/decision") {
-                m.json::<DecisionMessage>()
+                    .is_ok(),
+                Topic::UavDecision(id) => m
+                    .json::<DecisionMessage>()
                     .map(|d| {
                         t.decisions.entry(id).or_default().push((at, d.decision));
                         if let Some(r) = d.route {
                             t.routes.entry(id).or_default().push((at, r));
                         }
                     })
-                    .is_ok()
-            } else if m.topic.ends_with("/status") {
-                t.status_times.entry(id).or_default().push(at);
-                true
-            } else {
-                true
+                    .is_ok(),
+                Topic::UavStatus(id) => {
+                    t.status_times.entry(id).or_default().push(at);
+                    true
+                }
+                // Not on the timeline: commands (the decision records say more), raw bytes
+                // and rejects (the verdict counts them), Foxglove's views, the scenario.
+                Topic::UavCmd(_)
+                | Topic::NetRaw
+                | Topic::NetRejected
+                | Topic::Tf
+                | Topic::Scene
+                | Topic::RunScenario => true,
             };
             if !ok {
                 t.bad(&m.topic);

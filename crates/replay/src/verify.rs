@@ -108,12 +108,10 @@ pub fn verify(
     };
     let mut uavs = BTreeSet::new();
     for m in messages {
-        let Some(id) = verdict::judging::uav_of(&m.topic) else {
+        let Some(record::topics::Topic::UavDecision(id)) = record::topics::Topic::parse(&m.topic)
+        else {
             continue;
         };
-        if !(m.topic.starts_with("/uav/") && m.topic.ends_with("/decision")) {
-            continue;
-        }
         report.decisions += 1;
         uavs.insert(id);
         let Ok(record) = m.json::<avoid::DecisionRecord>() else {

@@ -16,7 +16,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, bail};
-use proto::{Header, Key, Message, Reject, Signer};
+use proto::{Header, Key, Kind, Message, Reject, Signer};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use scenario::Scenario;
@@ -127,7 +127,10 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                     }
                     Ok(_) => {}
                     Err(reject) => {
-                        counts.entry("status".into()).or_default().rejected += 1;
+                        counts
+                            .entry(Kind::Status.name().into())
+                            .or_default()
+                            .rejected += 1;
                         sink.record(
                             t,
                             Recorded::Rejected {
@@ -166,7 +169,7 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                 velocity: truth.velocity,
             };
             sink.record(t, Recorded::Truth { id, sample: &truth });
-            counts.entry("state".into()).or_default().sent += 1;
+            counts.entry(Kind::State.name().into()).or_default().sent += 1;
             if crashed(id, t) {
                 // A dead payload: the flight controller's failsafe flies the UAV, as in the
                 // plant process.
@@ -186,7 +189,7 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                     Routed::Heartbeat(bytes) => {
                         let fates = world.route(id, &bytes, &|_| true);
                         let reports = fates.len() as u64;
-                        let c = counts.entry("heartbeat".into()).or_default();
+                        let c = counts.entry(Kind::Heartbeat.name().into()).or_default();
                         for (to, fate) in fates {
                             match fate {
                                 world::Fate::Deliver { .. } => c.delivered += 1,
@@ -195,10 +198,13 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                             let report = node::air_report(t, id, to, &bytes, &fate);
                             sink.record(t, Recorded::Air(&report));
                         }
-                        counts.entry("air_delivery".into()).or_default().sent += reports;
+                        counts.entry(Kind::Air.name().into()).or_default().sent += reports;
                     }
                     Routed::Status(bytes) => {
-                        counts.entry("status".into()).or_default().delivered += 1;
+                        counts
+                            .entry(Kind::Status.name().into())
+                            .or_default()
+                            .delivered += 1;
                         gcs_link.push(t + GCS_LATENCY_S, GcsLink::Status { bytes });
                     }
                 }
@@ -218,7 +224,7 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                     bytes: &bytes,
                 },
             );
-            let c = counts.entry("gcs_command".into()).or_default();
+            let c = counts.entry(Kind::Gcs.name().into()).or_default();
             c.sent += 1;
             for &to in nodes.keys() {
                 if loss > 0.0 && gcs_rng.random::<f64>() < loss {
@@ -248,7 +254,7 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
             // Each payload's state as it is at the end, in the recording too.
             for (_, node) in nodes.iter_mut().filter(|(id, _)| !crashed(**id, t)) {
                 node.report_status(t, now_us, &mut sink);
-                counts.entry("status".into()).or_default().sent += 1;
+                counts.entry(Kind::Status.name().into()).or_default().sent += 1;
             }
             let judge = sink.into_judge();
             return Ok(Summary {

@@ -6,7 +6,7 @@ use anyhow::{Context, Result};
 use payload_core::{Event, Payload, PayloadConfig, Transmit};
 use proto::air_to_recorder::{AirReport, Outcome};
 use proto::plant_to_uav::StateSample;
-use proto::{Header, Key, Message, Reject, Signer, Verifier};
+use proto::{Header, Key, Kind, Message, Reject, Signer, Verifier};
 
 use recorder::sink::{Recorded, Sink};
 use verdict::summary::TopicCount;
@@ -87,13 +87,28 @@ impl Node {
                 self.payload.handle_heartbeat(t, header.sender, hb)
             }
             (Ok(()), Ok((_, Message::Gcs(command)))) => self.payload.handle_gcs(t, command),
-            (Ok(()), _) => {}
+            // A payload hears nothing else on the air; whatever else verifies is not its business.
+            (
+                Ok(()),
+                Ok((
+                    _,
+                    Message::Status(_)
+                    | Message::State(_)
+                    | Message::Command(_)
+                    | Message::BridgeHello(_)
+                    | Message::Air(_)
+                    | Message::Decision(_)
+                    | Message::Truth(_),
+                )),
+            ) => {}
+            (Ok(()), Err(_)) => {}
             (Err(reject), _) => {
-                let topic = match proto::decode(bytes) {
-                    Ok((_, Message::Gcs(_))) => "gcs_command",
-                    _ => "heartbeat",
+                // Counted as what it claims to be: a GCS command, or else on the air's row.
+                let kind = match proto::decode(bytes) {
+                    Ok((_, Message::Gcs(_))) => Kind::Gcs,
+                    _ => Kind::Heartbeat,
                 };
-                counts.entry(topic.into()).or_default().rejected += 1;
+                counts.entry(kind.name().into()).or_default().rejected += 1;
                 sink.record(
                     t,
                     Recorded::Rejected {
@@ -131,7 +146,7 @@ impl Node {
                             command: &command,
                         },
                     );
-                    counts.entry("velocity_command".into()).or_default().sent += 1;
+                    counts.entry(Kind::Command.name().into()).or_default().sent += 1;
                     out.push(Routed::Command(command.velocity));
                 }
                 Transmit::Heartbeat(heartbeat) => {
@@ -148,7 +163,10 @@ impl Node {
                                     bytes: &bytes,
                                 },
                             );
-                            counts.entry("heartbeat".into()).or_default().sent += 1;
+                            counts
+                                .entry(Kind::Heartbeat.name().into())
+                                .or_default()
+                                .sent += 1;
                             out.push(Routed::Heartbeat(bytes));
                         }
                         Err(e) => tracing::error!(id, error = %e, "heartbeat not sent"),
@@ -165,7 +183,7 @@ impl Node {
                                     bytes: &bytes,
                                 },
                             );
-                            counts.entry("status".into()).or_default().sent += 1;
+                            counts.entry(Kind::Status.name().into()).or_default().sent += 1;
                             out.push(Routed::Status(bytes));
                         }
                         Err(e) => tracing::error!(id, error = %e, "status not sent"),
@@ -175,22 +193,15 @@ impl Node {
         }
         while let Some(event) = self.payload.poll_event() {
             match event {
-                Event::Decision {
-                    decision,
-                    inputs,
-                    route,
-                    ..
-                } => {
+                Event::Decision { record, .. } => {
                     sink.record(
                         t,
                         Recorded::Decision {
                             id,
-                            decision: &decision,
-                            inputs: Some(&inputs),
-                            route: route.as_ref(),
+                            record: &record,
                         },
                     );
-                    counts.entry("decision".into()).or_default().sent += 1;
+                    counts.entry(Kind::Decision.name().into()).or_default().sent += 1;
                 }
                 other => tracing::debug!(id, t_s = t, event = ?other, "payload"),
             }

@@ -68,17 +68,8 @@ pub fn write_summary(out: &Path, summary: &Summary) -> Result<()> {
 
 /// The summary's message kind of an MCAP topic (`None`: not a counted message kind).
 pub fn kind_of_topic(topic: &str) -> Option<&'static str> {
-    let kind = match topic {
-        record::topics::GCS_COMMAND => "gcs_command",
-        record::topics::AIR_DELIVERY => "air_delivery",
-        t if t.starts_with("/plant/") && t.ends_with("/state") => "state",
-        t if t.ends_with("/cmd") => "velocity_command",
-        t if t.ends_with("/heartbeat") => "heartbeat",
-        t if t.ends_with("/status") => "status",
-        t if t.ends_with("/decision") => "decision",
-        _ => return None,
-    };
-    Some(kind)
+    let kind = record::topics::Topic::parse(topic)?.counted_as()?;
+    Some(kind.name())
 }
 
 /// Adds the recorder's per-topic counts to the summary's message kinds.

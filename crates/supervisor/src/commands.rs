@@ -5,7 +5,7 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 
 use anyhow::Result;
-use launch::{FlyArgs, GcsArgs, PlantArgs, RecordArgs, to_argv};
+use launch::{FlyArgs, GcsArgs, KeyArgs, PlantArgs, RecordArgs, to_argv};
 
 use crate::RunArgs;
 
@@ -45,8 +45,7 @@ impl Commands<'_> {
             uplink: self.layout.uplink,
             interface: self.layout.interface,
             out: self.mcap.clone(),
-            key: Some(self.key.clone()),
-            no_key: false,
+            swarm_key: KeyArgs::file(self.key.clone()),
             counters_out: self.counters_out("recorder"),
         };
         subcommand("record", &options)
@@ -66,8 +65,7 @@ impl Commands<'_> {
                 .collect(),
             recorder: self.recorder_addr(),
             speed: self.args.speed,
-            key: Some(self.key.clone()),
-            no_key: false,
+            swarm_key: KeyArgs::file(self.key.clone()),
             seed: self.args.seed,
             counters_out: self.counters_out("plant"),
         };
@@ -91,8 +89,7 @@ impl Commands<'_> {
             uplink: Some(self.layout.uplink),
             interface: self.layout.interface,
             recorder: self.recorder_addr(),
-            key: Some(self.key.clone()),
-            no_key: false,
+            swarm_key: KeyArgs::file(self.key.clone()),
             speed: self.args.speed,
             arrival_radius_m: params.arrival_radius_m,
             gcs_silence: params.gcs_silence_policy.into(),
@@ -108,8 +105,7 @@ impl Commands<'_> {
             downlink: self.layout.downlink,
             uplink: self.layout.uplink,
             interface: self.layout.interface,
-            key: Some(self.key.clone()),
-            no_key: false,
+            swarm_key: KeyArgs::file(self.key.clone()),
             speed: self.args.speed,
             duration_s: None,
             recorder: self.recorder_addr(),

@@ -314,7 +314,7 @@ fn write_processes(
         .map(|p| {
             let uav = match p.role {
                 Role::Payload(id) => Some(id),
-                _ => None,
+                Role::Plant | Role::Recorder | Role::Gcs => None,
             };
             serde_json::json!({ "name": p.name, "pid": p.pid(), "uav": uav })
         })

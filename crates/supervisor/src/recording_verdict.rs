@@ -5,6 +5,7 @@ use std::fs;
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use proto::Kind;
 
 use verdict::analysis::analyze;
 use verdict::summary::{Summary, TopicCount, TopicRecord};
@@ -177,7 +178,9 @@ fn add_sender_topic_counts(
     };
     for (name, v) in files {
         if name.starts_with("payload-") {
-            let Some(id) = v["id"].as_u64() else { continue };
+            let Some(id) = v["id"].as_u64().and_then(|id| u32::try_from(id).ok()) else {
+                continue;
+            };
             let c = &v["counters"];
             set(record::topics::uav_cmd(id), &c["commands_sent"]);
             set(record::topics::uav_heartbeat(id), &c["heartbeats_sent"]);
@@ -208,10 +211,10 @@ fn add_sender_counts(
         };
         if name.starts_with("payload-") {
             let c = &v["counters"];
-            add("heartbeat", "sent", &c["heartbeats_sent"]);
-            add("status", "sent", &c["heartbeats_sent"]);
-            add("velocity_command", "sent", &c["commands_sent"]);
-            add("decision", "sent", &v["decisions_sent"]);
+            add(Kind::Heartbeat.name(), "sent", &c["heartbeats_sent"]);
+            add(Kind::Status.name(), "sent", &c["heartbeats_sent"]);
+            add(Kind::Command.name(), "sent", &c["commands_sent"]);
+            add(Kind::Decision.name(), "sent", &v["decisions_sent"]);
             let rejected: u64 = c["rejected"]
                 .as_object()
                 .map_or(0, |o| o.values().filter_map(|x| x.as_u64()).sum());
@@ -222,15 +225,19 @@ fn add_sender_counts(
                         add(kind, "rejected", n);
                     }
                 }
-                None => add("heartbeat", "rejected", &serde_json::json!(rejected)),
+                None => add(
+                    Kind::Heartbeat.name(),
+                    "rejected",
+                    &serde_json::json!(rejected),
+                ),
             }
         } else if name == "plant.json" {
-            add("state", "sent", &v["states_published"]);
-            add("heartbeat", "delivered", &v["air"]["delivered"]);
-            add("heartbeat", "dropped", &v["air"]["dropped"]);
-            add("air_delivery", "sent", &v["air"]["reports"]);
+            add(Kind::State.name(), "sent", &v["states_published"]);
+            add(Kind::Heartbeat.name(), "delivered", &v["air"]["delivered"]);
+            add(Kind::Heartbeat.name(), "dropped", &v["air"]["dropped"]);
+            add(Kind::Air.name(), "sent", &v["air"]["reports"]);
         } else if name == "gcs.json" {
-            add("gcs_command", "sent", &v["commands_sent"]);
+            add(Kind::Gcs.name(), "sent", &v["commands_sent"]);
         }
     }
 }

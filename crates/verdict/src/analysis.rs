@@ -6,8 +6,7 @@ use std::collections::BTreeMap;
 
 use judge::{Event, Judge, Judgement, PairTracker};
 use record::RecordedMessage;
-
-pub use crate::judging::uav_of;
+use record::topics::Topic;
 
 /// Everything measured from one recording.
 pub struct Analysis {
@@ -74,17 +73,17 @@ fn tracks_and_pairs(
         p.max_height_diff_m,
         models::GROUND_HEIGHT_M,
     );
-    let has_truth = messages.iter().any(|m| m.topic.ends_with("/truth"));
-    let suffix = if has_truth { "/truth" } else { "/state" };
+    let has_truth = messages
+        .iter()
+        .any(|m| matches!(Topic::parse(&m.topic), Some(Topic::PlantTruth(_))));
     let mut instants: BTreeMap<u64, Vec<(u32, [f64; 3])>> = BTreeMap::new();
     for m in messages {
-        if !(m.topic.starts_with("/plant/") && m.topic.ends_with(suffix)) {
-            continue;
-        }
-        let (Some(id), Ok(s)) = (
-            uav_of(&m.topic),
-            m.json::<proto::plant_to_recorder::TruthSample>(),
-        ) else {
+        let id = match Topic::parse(&m.topic) {
+            Some(Topic::PlantTruth(id)) if has_truth => id,
+            Some(Topic::PlantState(id)) if !has_truth => id,
+            _ => continue,
+        };
+        let Ok(s) = m.json::<proto::plant_to_recorder::TruthSample>() else {
             continue;
         };
         instants

@@ -6,7 +6,8 @@ use judge::Judge;
 use proto::plant_to_recorder::TruthSample;
 use proto::uav_to_gcs::UavStatus;
 use proto::uav_to_uav::Heartbeat;
-use record::{RecordedMessage, topics};
+use record::RecordedMessage;
+use record::topics::Topic;
 
 use recorder::sink::{Recorded, Sink};
 
@@ -41,7 +42,15 @@ impl Sink for JudgeSink<'_> {
                 count,
                 ..
             } => self.judge.rejected(t_s, *count),
-            _ => {}
+            Recorded::Rejected {
+                receiver: Some(_), ..
+            } => {}
+            // Not what the judge weighs (as in `feed_recording`).
+            Recorded::State { .. }
+            | Recorded::Command { .. }
+            | Recorded::Gcs { .. }
+            | Recorded::Air(_)
+            | Recorded::Decision { .. } => {}
         }
         self.inner.record(t_s, item);
     }
@@ -55,47 +64,54 @@ pub fn rejected_count(m: &RecordedMessage) -> u64 {
         .unwrap_or(1)
 }
 
-/// The UAV id in a topic such as `/uav/113/status` or `/plant/113/truth`.
-pub fn uav_of(topic: &str) -> Option<u32> {
-    let mut parts = topic.trim_start_matches('/').split('/');
-    match (parts.next(), parts.next()) {
-        (Some("uav" | "plant"), Some(id)) => id.parse().ok(),
-        _ => None,
-    }
-}
-
 /// Shows the judge a recording, in log-time order. Positions are the ground truth
 /// (`/plant/<id>/truth`); a recording without it (older than the truth topic) is judged on the
 /// states the UAVs were given, and the judgement says so.
 pub fn feed_recording(judge: &mut Judge, messages: &[RecordedMessage]) {
     let has_truth = messages
         .iter()
-        .any(|m| m.topic.starts_with("/plant/") && m.topic.ends_with("/truth"));
+        .any(|m| matches!(Topic::parse(&m.topic), Some(Topic::PlantTruth(_))));
     if !has_truth {
         judge.judged_on("reported states (GPS noise included): the recording has no ground truth");
     }
-    let position_suffix = if has_truth { "/truth" } else { "/state" };
     let mut order: Vec<&RecordedMessage> = messages.iter().collect();
     order.sort_by_key(|m| m.log_time_ns);
     for m in order {
         let t = m.log_time_ns as f64 * 1e-9;
-        if m.topic == topics::NET_REJECTED {
-            judge.rejected(t, rejected_count(m));
+        let Some(topic) = Topic::parse(&m.topic) else {
             continue;
-        }
-        let Some(id) = uav_of(&m.topic) else { continue };
-        if m.topic.starts_with("/plant/") && m.topic.ends_with(position_suffix) {
-            if let Ok(s) = m.json::<TruthSample>() {
-                judge.truth_sample(t, id, s.position);
+        };
+        match topic {
+            Topic::NetRejected => judge.rejected(t, rejected_count(m)),
+            Topic::PlantTruth(id) | Topic::PlantState(id)
+                if has_truth == matches!(topic, Topic::PlantTruth(_)) =>
+            {
+                if let Ok(s) = m.json::<TruthSample>() {
+                    judge.truth_sample(t, id, s.position);
+                }
             }
-        } else if m.topic.ends_with("/status") {
-            if let Ok(s) = m.json::<UavStatus>() {
-                judge.status(t, id, &s);
+            Topic::UavStatus(id) => {
+                if let Ok(s) = m.json::<UavStatus>() {
+                    judge.status(t, id, &s);
+                }
             }
-        } else if m.topic.ends_with("/heartbeat")
-            && let Ok(h) = m.json::<Heartbeat>()
-        {
-            judge.heartbeat(t, id, &h);
+            Topic::UavHeartbeat(id) => {
+                if let Ok(h) = m.json::<Heartbeat>() {
+                    judge.heartbeat(t, id, &h);
+                }
+            }
+            // What the judge does not weigh: the other positions, commands, decisions (why,
+            // not what), the air's bookkeeping, raw bytes, views and the scenario.
+            Topic::PlantTruth(_)
+            | Topic::PlantState(_)
+            | Topic::UavCmd(_)
+            | Topic::UavDecision(_)
+            | Topic::GcsCommand
+            | Topic::AirDelivery
+            | Topic::NetRaw
+            | Topic::Tf
+            | Topic::Scene
+            | Topic::RunScenario => {}
         }
     }
 }

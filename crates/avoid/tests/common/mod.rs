@@ -230,6 +230,8 @@ pub fn straight_s(uavs: &[Uav], vmax: f64) -> Vec<f64> {
 pub fn params() -> Params {
     Params {
         command_period_s: 0.1,
+        // These tests were written for a 20 s obstacle horizon (the scenarios fly 5 s).
+        obstacle_tau_s: 20.0,
         ..Params::default()
     }
 }

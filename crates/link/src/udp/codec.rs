@@ -42,11 +42,7 @@ impl Sealer {
         s: &StateSample,
         key: Option<&Key>,
     ) -> Result<Vec<u8>, LinkError> {
-        let msg = Message::State(proto::plant_to_uav::StateSample {
-            t_s: s.t_s,
-            position: s.position,
-            velocity: s.velocity,
-        });
+        let msg = Message::State(s.to_wire());
         seal(id, s.seq, self.stamp(), &msg, key)
     }
 
@@ -56,10 +52,7 @@ impl Sealer {
         c: &VelocityCommand,
         key: Option<&Key>,
     ) -> Result<Vec<u8>, LinkError> {
-        let msg = Message::Command(proto::uav_to_plant::VelocityCommand {
-            t_s: c.t_s,
-            velocity: c.velocity,
-        });
+        let msg = Message::Command(c.to_wire());
         seal(id, c.seq, self.stamp(), &msg, key)
     }
 
@@ -108,19 +101,16 @@ impl Opener {
     pub(crate) fn open(&mut self, bytes: &[u8]) -> Result<(u32, Incoming), Reject> {
         let (h, msg): (Header, Message) = self.verifier.open(now_us(), bytes)?;
         let incoming = match msg {
-            Message::State(s) => Incoming::State(StateSample {
-                t_s: s.t_s,
-                position: s.position,
-                velocity: s.velocity,
-                seq: h.seq,
-            }),
-            Message::Command(c) => Incoming::Command(VelocityCommand {
-                t_s: c.t_s,
-                velocity: c.velocity,
-                seq: h.seq,
-            }),
+            Message::State(s) => Incoming::State(StateSample::from_wire(h.seq, &s)),
+            Message::Command(c) => Incoming::Command(VelocityCommand::from_wire(h.seq, &c)),
             Message::BridgeHello(_) => Incoming::Hello,
-            _ => Incoming::Other,
+            // Not plant-link traffic: a verified datagram of another kind sent to the bridge.
+            Message::Gcs(_)
+            | Message::Heartbeat(_)
+            | Message::Status(_)
+            | Message::Air(_)
+            | Message::Decision(_)
+            | Message::Truth(_) => Incoming::Other,
         };
         Ok((h.sender, incoming))
     }

@@ -65,7 +65,7 @@ pub fn datagram(i: u64) -> Vec<u8> {
 pub fn write_message<W: Write + Seek>(rec: &mut Recorder<W>, i: u64) {
     let t = i * 100_000_000;
     if i.is_multiple_of(2) {
-        let topic = topics::plant_state(100 + i % 3);
+        let topic = topics::plant_state(100 + (i % 3) as u32);
         rec.write_json(&topic, "swarm.PlantState", &STATE_SCHEMA, t, &state(i))
             .unwrap();
     } else {
