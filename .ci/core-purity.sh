@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# The cores (avoidance, wire, fusion, plant model, payload core, GCS timeline, judge) must not be
+# The cores (avoidance, wire, fusion, plant model, payload core, GCS timeline, judge) and the
+# pure libraries under the drivers (scenario, models, MCAP format, plots, campaigns) must not be
 # able to reach IO: no socket, shared-memory, signal, thread-pool, async or argument-parsing
-# crate may appear among their normal dependencies. The drivers (`payload`, `gcs`, `hil`) own
-# those. Fails with the package and the path to the offending crate.
+# crate may appear among their normal dependencies. The drivers (`payload`, `gcs`, the crates
+# of `hil`'s jobs) own those. Fails with the package and the path to the offending crate.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-cores=(avoid proto mesh world payload-core gcs-core judge)
+cores=(avoid proto mesh world payload-core gcs-core judge scenario models record plots sweep)
 forbidden='^(net|link|clap|signal-hook|nix|socket2|iceoryx2|tokio|mio|rayon|crossbeam-channel|tracing-subscriber)$'
 
 status=0

@@ -31,8 +31,8 @@ pub fn run(
     net::check_speed(args.speed).map_err(anyhow::Error::msg)?;
     let duration = args.duration_s.unwrap_or(scenario.duration_s);
     let (tx, inbox) = net::receive_queue();
-    let uplink = net::multicast_receiver(args.uplink, args.interface)
-        .with_context(|| format!("joining the uplink group {}", args.uplink))?;
+    let uplink = net::multicast_receiver(args.groups.uplink, args.groups.interface)
+        .with_context(|| format!("joining the uplink group {}", args.groups.uplink))?;
     net::spawn_receiver("uplink", uplink, tx.clone(), |bytes, _| {
         Inbound::Datagram(bytes)
     })?;
@@ -40,7 +40,7 @@ pub fn run(
     if interactive {
         spawn_stdin(tx)?;
     }
-    let downlink = net::multicast_sender(args.interface).context("downlink socket")?;
+    let downlink = net::multicast_sender(args.groups.interface).context("downlink socket")?;
     let mut gcs = Gcs {
         timeline: if args.resume {
             Timeline::resume(timeline_config(&scenario), missions(&scenario, 1))
@@ -52,7 +52,7 @@ pub fn run(
         signer: Signer::new(GCS_ID, key.clone()),
         verifier: Verifier::new(key, Default::default()),
         downlink,
-        group: args.downlink,
+        group: args.groups.downlink,
         recorder: args.recorder.map(net::RecorderLink::connect).transpose()?,
         sent: 0,
         rejected: net::RejectTally::new(net::REJECT_LOG_EVERY),

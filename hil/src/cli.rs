@@ -135,24 +135,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
             } else {
                 sim::simulate_to_dir(&scenario, &options, &out)?
             };
-            print!("{}", summary.verdict());
-            println!("wrote {}", out.display());
-            Ok(if summary.passed() {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::FAILURE
-            })
+            Ok(report(&summary, &out))
         }
         Command::Run(args) => {
             let out = args.out.clone();
             let summary = supervisor::run(args)?;
-            print!("{}", summary.verdict());
-            println!("wrote {}", out.display());
-            Ok(if summary.passed() {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::FAILURE
-            })
+            Ok(report(&summary, &out))
         }
         Command::Scenarios => {
             for name in scenario::builtin_names() {
@@ -190,6 +178,17 @@ fn run(cli: Cli) -> Result<ExitCode> {
             println!("wrote a new swarm key to {}", file.display());
             Ok(ExitCode::SUCCESS)
         }
+    }
+}
+
+/// Prints a run's verdict; PASS is a zero exit status.
+fn report(summary: &verdict::summary::Summary, out: &Path) -> ExitCode {
+    print!("{}", summary.verdict());
+    println!("wrote {}", out.display());
+    if summary.passed() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
     }
 }
 

@@ -1,6 +1,6 @@
 //! The `gcs` binary's options: parsed by the GCS, written by `hil run`.
 
-use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
+use std::net::SocketAddr;
 use std::path::PathBuf;
 
 /// Options of the `gcs` binary.
@@ -8,15 +8,10 @@ use std::path::PathBuf;
 pub struct GcsArgs {
     /// Scenario: a built-in name or a TOML file.
     pub scenario: String,
-    /// GCS → UAV multicast group.
-    #[arg(long)]
-    pub downlink: SocketAddrV4,
-    /// UAV → GCS multicast group.
-    #[arg(long)]
-    pub uplink: SocketAddrV4,
-    /// Interface address of the groups.
-    #[arg(long, default_value = "127.0.0.1")]
-    pub interface: Ipv4Addr,
+    /// The GCS groups.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub groups: crate::GroupArgs,
     /// `--key FILE` or `--no-key`.
     #[command(flatten)]
     #[serde(flatten)]

@@ -16,4 +16,4 @@ pub use gcs::GcsArgs;
 pub use payload::FlyArgs;
 pub use plant::PlantArgs;
 pub use record::RecordArgs;
-pub use start::{KeyArgs, load_scenario, stop_flag};
+pub use start::{GroupArgs, KeyArgs, load_scenario, stop_flag};

@@ -134,6 +134,16 @@ impl FlyArgs {
     }
 }
 
+impl From<GcsSilence> for payload_core::GcsSilencePolicy {
+    fn from(p: GcsSilence) -> Self {
+        match p {
+            GcsSilence::Continue => Self::Continue,
+            GcsSilence::Hold => Self::Hold,
+            GcsSilence::Recover => Self::Recover,
+        }
+    }
+}
+
 impl From<scenario::GcsSilencePolicy> for GcsSilence {
     fn from(p: scenario::GcsSilencePolicy) -> Self {
         match p {

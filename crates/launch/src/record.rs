@@ -1,6 +1,6 @@
 //! `hil record`'s options: parsed by the recorder process, written by `hil run`.
 
-use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
+use std::net::SocketAddr;
 use std::path::PathBuf;
 
 /// Options of `hil record`.
@@ -11,15 +11,10 @@ pub struct RecordArgs {
     /// The recorder's own address: TCP for the recorder links, UDP for plain datagrams.
     #[arg(long)]
     pub listen: SocketAddr,
-    /// GCS → UAV group to listen to.
-    #[arg(long)]
-    pub downlink: SocketAddrV4,
-    /// UAV → GCS group to listen to.
-    #[arg(long)]
-    pub uplink: SocketAddrV4,
-    /// Interface address of the groups.
-    #[arg(long, default_value = "127.0.0.1")]
-    pub interface: Ipv4Addr,
+    /// The GCS groups.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub groups: crate::GroupArgs,
     /// The MCAP file to write.
     #[arg(long)]
     pub out: PathBuf,

@@ -2,6 +2,7 @@
 //! its swarm key (`--key FILE` or an explicit `--no-key`) and the flag SIGINT/SIGTERM set. Every
 //! process — `payload`, `gcs`, `hil plant`, `hil record`, `hil run` — starts the same way.
 
+use std::net::{Ipv4Addr, SocketAddrV4};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -55,6 +56,30 @@ impl KeyArgs {
             (None, false) => bail!(
                 "no swarm key: give --key FILE (see `hil keygen` or `payload keygen`) or --no-key"
             ),
+        }
+    }
+}
+
+/// The GCS groups a process joins, on one interface.
+#[derive(Clone, Debug, PartialEq, clap::Args, serde::Serialize)]
+pub struct GroupArgs {
+    /// GCS → UAV multicast group.
+    #[arg(long)]
+    pub downlink: SocketAddrV4,
+    /// UAV → GCS multicast group (status and heartbeats as sent).
+    #[arg(long)]
+    pub uplink: SocketAddrV4,
+    /// Interface address of the groups.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub interface: Ipv4Addr,
+}
+
+impl From<&net::RunLayout> for GroupArgs {
+    fn from(layout: &net::RunLayout) -> Self {
+        Self {
+            downlink: layout.downlink,
+            uplink: layout.uplink,
+            interface: layout.interface,
         }
     }
 }

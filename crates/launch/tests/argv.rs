@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Command, FromArgMatches};
 use launch::payload::GcsSilence;
-use launch::{FlyArgs, GcsArgs, KeyArgs, PlantArgs, RecordArgs, to_argv};
+use launch::{FlyArgs, GcsArgs, GroupArgs, KeyArgs, PlantArgs, RecordArgs, to_argv};
 
 fn parsed<T: Args + FromArgMatches>(argv: &[String]) -> T {
     let command = T::augment_args(Command::new("child").no_binary_name(true));
@@ -69,9 +69,11 @@ fn payload_options_round_trip_set_and_unset() {
 fn gcs_options_round_trip() {
     let full = GcsArgs {
         scenario: "/abs/path/to/scenario.toml".into(),
-        downlink: group(21003),
-        uplink: group(21004),
-        interface: Ipv4Addr::LOCALHOST,
+        groups: GroupArgs {
+            downlink: group(21003),
+            uplink: group(21004),
+            interface: Ipv4Addr::LOCALHOST,
+        },
         swarm_key: KeyArgs::file(PathBuf::from("k")),
         speed: 20.0,
         duration_s: Some(123.25),
@@ -118,9 +120,11 @@ fn recorder_options_round_trip() {
     round_trips(RecordArgs {
         scenario: "paper-case3".into(),
         listen: addr(23002),
-        downlink: group(23003),
-        uplink: group(23004),
-        interface: Ipv4Addr::LOCALHOST,
+        groups: GroupArgs {
+            downlink: group(23003),
+            uplink: group(23004),
+            interface: Ipv4Addr::LOCALHOST,
+        },
         out: PathBuf::from("out/run/run.mcap"),
         swarm_key: no_key(),
         counters_out: None,
@@ -134,9 +138,11 @@ fn a_path_that_is_not_text_is_an_error_not_a_wrong_flag() {
     let options = RecordArgs {
         scenario: "paper-case3".into(),
         listen: addr(23002),
-        downlink: group(23003),
-        uplink: group(23004),
-        interface: Ipv4Addr::LOCALHOST,
+        groups: GroupArgs {
+            downlink: group(23003),
+            uplink: group(23004),
+            interface: Ipv4Addr::LOCALHOST,
+        },
         out: PathBuf::from("run.mcap"),
         swarm_key: KeyArgs::file(bad),
         counters_out: None,

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand};
-pub use launch::payload::{FlyArgs, GcsSilence, PlantAddr, RadioAddr};
+pub use launch::payload::{FlyArgs, PlantAddr, RadioAddr};
 
 /// One UAV's payload software: mission state machine, heartbeat fusion and velocity-obstacle
 /// avoidance, linked to the plant (shared memory or the UDP bridge) and to the mesh and the GCS
@@ -37,11 +37,7 @@ pub enum Sub {
 pub fn payload_config(fly: &FlyArgs, id: u32) -> payload_core::PayloadConfig {
     let mut config = payload_core::PayloadConfig::new(id);
     config.arrival_radius_m = fly.arrival_radius_m;
-    config.gcs_silence = match fly.gcs_silence {
-        GcsSilence::Continue => payload_core::GcsSilencePolicy::Continue,
-        GcsSilence::Hold => payload_core::GcsSilencePolicy::Hold,
-        GcsSilence::Recover => payload_core::GcsSilencePolicy::Recover,
-    };
+    config.gcs_silence = fly.gcs_silence.into();
     config
 }
 

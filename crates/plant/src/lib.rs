@@ -186,29 +186,17 @@ fn publish_states(
     counters: &mut PlantCounters,
     seqs: &mut BTreeMap<u32, u64>,
 ) {
-    let t = world.t_s();
     for (&id, endpoint) in endpoints.iter_mut() {
-        let (Some(s), Some(truth)) = (world.reported_state(id), world.true_state(id)) else {
+        let (Some(sample), Some(truth)) = (world.state_sample(id), world.truth_sample(id)) else {
             continue;
         };
         let seq = seqs.entry(id).or_insert(0);
         *seq += 1;
-        let sample = link::StateSample {
-            t_s: t,
-            position: s.position,
-            velocity: s.velocity,
-            seq: *seq,
-        };
-        match endpoint.publish_state(&sample) {
+        match endpoint.publish_state(&link::StateSample::from_wire(*seq, &sample)) {
             Ok(()) => counters.states_published += 1,
             Err(e) => tracing::warn!(id, error = %e, "state link"),
         }
-        tap.send(&Message::State(sample.to_wire()), Some(id));
-        let truth = proto::plant_to_recorder::TruthSample {
-            t_s: t,
-            position: truth.position,
-            velocity: truth.velocity,
-        };
+        tap.send(&Message::State(sample), Some(id));
         tap.send(&Message::Truth(truth), Some(id));
     }
 }

@@ -1,4 +1,4 @@
-//! The MCAP recording of a run: every [`Recorded`] item on its topic (DESIGN.md's topic list),
+//! The MCAP recording of a run: every [`Recorded`] item on its topic (the table in `record::topics`),
 //! the exact datagram bytes on `/net/raw`, and Foxglove's `/tf` (10 Hz) and `/scene` (1 Hz).
 
 use std::collections::BTreeMap;

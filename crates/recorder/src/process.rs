@@ -48,13 +48,13 @@ pub fn run(args: launch::RecordArgs) -> Result<()> {
     )?;
     net::spawn_receiver(
         "downlink",
-        net::multicast_receiver(args.downlink, args.interface)?,
+        net::multicast_receiver(args.groups.downlink, args.groups.interface)?,
         tx.clone(),
         |bytes, _| Inbound::Datagram(bytes, net::wall_us()),
     )?;
     net::spawn_receiver(
         "uplink",
-        net::multicast_receiver(args.uplink, args.interface)?,
+        net::multicast_receiver(args.groups.uplink, args.groups.interface)?,
         tx,
         |bytes, _| Inbound::Datagram(bytes, net::wall_us()),
     )?;

@@ -1,4 +1,6 @@
-//! Where a run's traffic goes to be recorded: the MCAP recorder, or nowhere (benchmarks).
+//! Where a run's traffic goes to be recorded: the MCAP recording, the judge in front of it
+//! (`verdict::judging::JudgeSink`), or nowhere (campaigns, `hil sim --no-recording`,
+//! benchmarks).
 //!
 //! `hil sim` and the `hil record` process both describe what they saw as [`Recorded`] items, so
 //! one mapping to MCAP topics serves both (see `crate::mcap_sink`).

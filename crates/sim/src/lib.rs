@@ -23,10 +23,7 @@ use scenario::Scenario;
 use world::{DelayQueue, World};
 
 use node::{Node, Routed};
-pub use output::{
-    add_recorded_counts, key_from_seed, kind_of_topic, simulate_to_dir, simulate_verdict_to_dir,
-    write_summary,
-};
+pub use output::{key_from_seed, simulate_to_dir, simulate_verdict_to_dir};
 use recorder::sink::{Recorded, Sink};
 use verdict::judging::JudgeSink;
 use verdict::summary::{Summary, TopicCount};
@@ -147,14 +144,9 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
 
         // 2. The plant publishes, the payloads react.
         for (&id, node) in nodes.iter_mut() {
-            let (Some(state), Some(truth)) = (world.reported_state(id), world.true_state(id))
+            let (Some(sample), Some(truth)) = (world.state_sample(id), world.truth_sample(id))
             else {
                 continue;
-            };
-            let sample = proto::plant_to_uav::StateSample {
-                t_s: t,
-                position: state.position,
-                velocity: state.velocity,
             };
             sink.record(
                 t,
@@ -163,11 +155,6 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                     sample: &sample,
                 },
             );
-            let truth = proto::plant_to_recorder::TruthSample {
-                t_s: t,
-                position: truth.position,
-                velocity: truth.velocity,
-            };
             sink.record(t, Recorded::Truth { id, sample: &truth });
             counts.entry(Kind::State.name().into()).or_default().sent += 1;
             if crashed(id, t) {

@@ -1,6 +1,5 @@
 //! `hil sim`'s outputs: run.mcap and summary.json in the output folder.
 
-use std::collections::BTreeMap;
 use std::fs;
 use std::path::Path;
 
@@ -11,7 +10,7 @@ use scenario::Scenario;
 
 use super::{SimOptions, simulate};
 use recorder::mcap_sink::McapSink;
-use verdict::summary::{Summary, TopicCount};
+use verdict::summary::{Summary, add_recorded_counts, write_summary};
 
 /// The swarm key a simulation signs with when none is given: derived from the seed, so the same
 /// seed gives the same bytes (a real run always uses a secret key from `hil keygen`).
@@ -57,29 +56,4 @@ pub fn simulate_verdict_to_dir(
         .push("not recorded (--no-recording): no run.mcap, no plots".into());
     write_summary(out, &summary)?;
     Ok(summary)
-}
-
-/// Writes `summary.json` into `out`.
-pub fn write_summary(out: &Path, summary: &Summary) -> Result<()> {
-    let path = out.join("summary.json");
-    fs::write(&path, serde_json::to_vec_pretty(summary)?)
-        .with_context(|| format!("writing {}", path.display()))
-}
-
-/// The summary's message kind of an MCAP topic (`None`: not a counted message kind).
-pub fn kind_of_topic(topic: &str) -> Option<&'static str> {
-    let kind = record::topics::Topic::parse(topic)?.counted_as()?;
-    Some(kind.name())
-}
-
-/// Adds the recorder's per-topic counts to the summary's message kinds.
-pub fn add_recorded_counts(
-    messages: &mut BTreeMap<String, TopicCount>,
-    counts: &BTreeMap<String, u64>,
-) {
-    for (topic, n) in counts {
-        if let Some(kind) = kind_of_topic(topic) {
-            messages.entry(kind.into()).or_default().recorded += n;
-        }
-    }
 }

@@ -5,7 +5,7 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 
 use anyhow::Result;
-use launch::{FlyArgs, GcsArgs, KeyArgs, PlantArgs, RecordArgs, to_argv};
+use launch::{FlyArgs, GcsArgs, GroupArgs, KeyArgs, PlantArgs, RecordArgs, to_argv};
 
 use crate::RunArgs;
 
@@ -41,9 +41,7 @@ impl Commands<'_> {
         let options = RecordArgs {
             scenario: self.scenario.clone(),
             listen: self.layout.recorder,
-            downlink: self.layout.downlink,
-            uplink: self.layout.uplink,
-            interface: self.layout.interface,
+            groups: GroupArgs::from(&self.layout),
             out: self.mcap.clone(),
             swarm_key: KeyArgs::file(self.key.clone()),
             counters_out: self.counters_out("recorder"),
@@ -102,9 +100,7 @@ impl Commands<'_> {
     pub fn gcs(&self, resume: bool) -> Result<Vec<String>> {
         let options = GcsArgs {
             scenario: self.scenario.clone(),
-            downlink: self.layout.downlink,
-            uplink: self.layout.uplink,
-            interface: self.layout.interface,
+            groups: GroupArgs::from(&self.layout),
             swarm_key: KeyArgs::file(self.key.clone()),
             speed: self.args.speed,
             duration_s: None,

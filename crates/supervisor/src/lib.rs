@@ -296,7 +296,7 @@ pub fn run(args: RunArgs) -> Result<verdict::summary::Summary> {
         events,
     )?;
     summary.notes.extend(notes);
-    sim::write_summary(out, &summary)?;
+    verdict::summary::write_summary(out, &summary)?;
     verdict::report::write_plots(out, &scenario, &mcap);
     Ok(summary)
 }

@@ -29,7 +29,7 @@ pub fn verdict_from_recording(
     let a = analyze(&read.messages, scenario, external);
     let mut messages: BTreeMap<String, TopicCount> = BTreeMap::new();
     let recorded = record::topic_counts(&read.messages);
-    sim::add_recorded_counts(&mut messages, &recorded);
+    verdict::summary::add_recorded_counts(&mut messages, &recorded);
     add_sender_counts(&mut messages, &files);
     let mut topics = verdict::summary::recorded_topics(&recorded);
     add_sender_topic_counts(&mut topics, &files);

@@ -3,7 +3,10 @@
 //! `docs/summary.schema.json` (kept in sync by a test).
 
 use std::collections::BTreeMap;
+use std::fs;
+use std::path::Path;
 
+use anyhow::{Context, Result};
 use judge::Judgement;
 use serde::Serialize;
 
@@ -153,5 +156,30 @@ impl Summary {
             out += &format!("note: {n}\n");
         }
         out
+    }
+}
+
+/// Writes `summary.json` into `out`.
+pub fn write_summary(out: &Path, summary: &Summary) -> Result<()> {
+    let path = out.join("summary.json");
+    fs::write(&path, serde_json::to_vec_pretty(summary)?)
+        .with_context(|| format!("writing {}", path.display()))
+}
+
+/// The summary's message kind of an MCAP topic (`None`: not a counted message kind).
+fn kind_of_topic(topic: &str) -> Option<&'static str> {
+    let kind = record::topics::Topic::parse(topic)?.counted_as()?;
+    Some(kind.name())
+}
+
+/// Adds the recorder's per-topic counts to the summary's message kinds.
+pub fn add_recorded_counts(
+    messages: &mut BTreeMap<String, TopicCount>,
+    counts: &BTreeMap<String, u64>,
+) {
+    for (topic, n) in counts {
+        if let Some(kind) = kind_of_topic(topic) {
+            messages.entry(kind.into()).or_default().recorded += n;
+        }
     }
 }

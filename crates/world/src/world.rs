@@ -21,6 +21,8 @@ use crate::air::{Air, AirConfig, Fate};
 use crate::delay_queue::DelayQueue;
 use crate::error::{AddUavError, AirConfigError, CommandError, PlantConfigError};
 use crate::plant::{Plant, PlantConfig, UavState};
+use proto::plant_to_recorder::TruthSample;
+use proto::plant_to_uav::StateSample;
 use proto::uav_to_plant::OFFBOARD_LOSS;
 
 /// A stage of the offboard-loss failsafe (see [`World::offboard_loss`]).
@@ -106,6 +108,25 @@ impl<B: Clone> World<B> {
     /// The true state of a UAV.
     pub fn true_state(&self, id: u32) -> Option<UavState> {
         self.plant.true_state(id)
+    }
+
+    /// What the plant gives a UAV now: its reported state (GPS noise included), stamped with
+    /// this instant. Both drivers publish this one sample.
+    pub fn state_sample(&self, id: u32) -> Option<StateSample> {
+        self.reported_state(id).map(|s| StateSample {
+            t_s: self.t_s(),
+            position: s.position,
+            velocity: s.velocity,
+        })
+    }
+
+    /// The plant's true state of a UAV now, for the recorder and the judge.
+    pub fn truth_sample(&self, id: u32) -> Option<TruthSample> {
+        self.true_state(id).map(|s| TruthSample {
+            t_s: self.t_s(),
+            position: s.position,
+            velocity: s.velocity,
+        })
     }
 
     /// The command a UAV flies with now.
