@@ -207,7 +207,7 @@ impl Timeline {
             .collect()
     }
 
-    /// True when every UAV that is not lost has landed.
+    /// True when every UAV has landed (none lost): the GCS's success.
     pub fn all_landed(&self) -> bool {
         self.uavs
             .values()
@@ -321,9 +321,10 @@ impl Timeline {
             .filter_map(|(id, v)| v.status.as_ref().map(|s| (id, s)))
     }
 
-    fn everyone(&self, pred: impl Fn(&UavStatus) -> bool) -> bool {
+    /// Every UAV not lost is heard from and `pred` holds for each (id, last status).
+    fn everyone(&self, pred: impl Fn(u32, &UavStatus) -> bool) -> bool {
         let known = self.uavs.values().filter(|v| !v.lost).count();
-        known > 0 && self.active().count() == known && self.active().all(|(_, s)| pred(s))
+        known > 0 && self.active().count() == known && self.active().all(|(id, s)| pred(*id, s))
     }
 
     /// Whether UAV `id` with status `s` has done what the current phase asks of it.
@@ -345,12 +346,9 @@ impl Timeline {
         }
     }
 
-    /// Every UAV not lost is heard from and shows the current phase's command took effect.
+    /// Every UAV not lost shows the current phase's command took effect.
     fn everyone_took_effect(&self) -> bool {
-        let known = self.uavs.values().filter(|v| !v.lost).count();
-        known > 0
-            && self.active().count() == known
-            && self.active().all(|(id, s)| self.took_effect(*id, s))
+        self.everyone(|id, s| self.took_effect(id, s))
     }
 
     fn advance(&mut self, now_s: f64) {
@@ -408,14 +406,14 @@ impl Timeline {
             }
             Phase::Launch => (now_s >= c.launch_at_s).then_some(Command::Launch),
             Phase::StartMission => {
-                let at_altitude = self.everyone(|s| s.at_altitude);
+                let at_altitude = self.everyone(|_, s| s.at_altitude);
                 let due = c.start_mission_at_s.map_or(at_altitude, |t| now_s >= t);
                 due.then_some(Command::StartMission)
             }
             Phase::Recover => {
                 let cycles_done = c
                     .recover_after_cycles
-                    .is_some_and(|n| self.everyone(|s| s.patrol_cycles_done >= n));
+                    .is_some_and(|n| self.everyone(|_, s| s.patrol_cycles_done >= n));
                 let due = c.recover_at_s.is_some_and(|t| now_s >= t);
                 (cycles_done || due).then_some(Command::Recover)
             }
