@@ -5,8 +5,9 @@ use clap::ArgAction;
 use serde_json::Value;
 
 /// The arguments that make `T`'s parser give back `args`: positionals in their order, then
-/// `--long value` for every option that is set (repeated for a list, the bare flag for a
-/// `true` switch). Field names are clap's argument ids, enum values its kebab-case names —
+/// `--long=value` for every option that is set (repeated for a list, the bare flag for a
+/// `true` switch). A non-finite number serialises as JSON null and would be left out: the
+/// options `hil run` writes are all checked finite before. Field names are clap's argument ids, enum values its kebab-case names —
 /// the round-trip tests of each options struct hold the two to that.
 pub fn to_argv<T: clap::Args + serde::Serialize>(args: &T) -> Result<Vec<String>> {
     let command = T::augment_args(clap::Command::new("argv"));
@@ -34,14 +35,11 @@ pub fn to_argv<T: clap::Args + serde::Serialize>(args: &T) -> Result<Vec<String>
             (ArgAction::SetTrue, Value::Bool(false)) | (_, Value::Null) => {}
             (_, Value::Array(items)) => {
                 for item in items {
-                    options.push(long.clone());
-                    options.push(scalar(id, item)?);
+                    options.push(format!("{long}={}", scalar(id, item)?));
                 }
             }
-            (_, value) => {
-                options.push(long);
-                options.push(scalar(id, value)?);
-            }
+            // `--long=value`: a value that starts with `-` is not taken for a flag.
+            (_, value) => options.push(format!("{long}={}", scalar(id, value)?)),
         }
     }
     positionals.extend(options);

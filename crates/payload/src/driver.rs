@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use link::PayloadLink;
 use payload_core::{Event, Payload, Transmit};
-use proto::{Message, Signer, Verifier};
+use proto::{Kind, Message, Signer, Verifier};
 
 use crate::cli::FlyArgs;
 use crate::radio::{Inbound, Radio};
@@ -48,7 +48,9 @@ struct Driver {
 /// What a rejected datagram claims to be, from its unverified body: for the summary's rows.
 fn kind_of(bytes: &[u8]) -> &'static str {
     match proto::decode(bytes) {
-        Ok((_, message)) => message.kind().name(),
+        Ok((_, Message::Heartbeat(_))) => Kind::Heartbeat.name(),
+        Ok((_, Message::Gcs(_))) => Kind::Gcs.name(),
+        Ok(_) => "other",
         Err(_) => "undecodable",
     }
 }

@@ -1,6 +1,6 @@
 //! The topics of a run: one table, [`Topic`], that the recording is written by and that the
-//! summary, the judge and replay read it back by — names, which UAV a topic is about, and
-//! which message kind of the summary it counts as.
+//! summary, the judge and replay read it back by — names, the UAV a per-UAV topic is about
+//! (in its variant), and which message kind of the summary it counts as.
 
 use std::fmt::{self, Display};
 
@@ -85,25 +85,6 @@ impl Topic {
             ("uav", "decision") => Some(Self::UavDecision(id)),
             ("uav", "status") => Some(Self::UavStatus(id)),
             _ => None,
-        }
-    }
-
-    /// The UAV a per-UAV topic is about.
-    pub fn uav(self) -> Option<u32> {
-        match self {
-            Self::NetRaw
-            | Self::NetRejected
-            | Self::GcsCommand
-            | Self::AirDelivery
-            | Self::Tf
-            | Self::Scene
-            | Self::RunScenario => None,
-            Self::PlantState(id)
-            | Self::PlantTruth(id)
-            | Self::UavCmd(id)
-            | Self::UavHeartbeat(id)
-            | Self::UavDecision(id)
-            | Self::UavStatus(id) => Some(id),
         }
     }
 
@@ -230,7 +211,5 @@ mod tests {
         assert_eq!(Topic::GcsCommand.counted_as(), Some(Kind::Gcs));
         assert_eq!(Topic::PlantTruth(1).counted_as(), None);
         assert_eq!(Topic::NetRaw.counted_as(), None);
-        assert_eq!(Topic::UavStatus(9).uav(), Some(9));
-        assert_eq!(Topic::Scene.uav(), None);
     }
 }

@@ -41,9 +41,6 @@ pub struct ScenarioRecord<'a> {
     pub toml: String,
 }
 
-/// Topic of the [`ScenarioRecord`].
-pub const SCENARIO_TOPIC: &str = record::topics::RUN_SCENARIO;
-
 /// A scenario obstacle as the Foxglove scene draws it.
 pub fn foxglove_obstacle(o: &scenario::Obstacle) -> ObstacleShape2d {
     match o {
@@ -88,7 +85,7 @@ impl<W: Write + Seek> McapSink<W> {
             toml: scenario.to_toml(),
         };
         sink.json(
-            SCENARIO_TOPIC,
+            topics::RUN_SCENARIO,
             schemas::SCENARIO.0,
             &schemas::SCENARIO.1,
             0,

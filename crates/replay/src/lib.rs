@@ -40,7 +40,7 @@ use anyhow::{Context, Result, anyhow, bail};
 
 pub use diagnose::{Diagnosis, Encounter, EncounterKind, Options, diagnose};
 
-use recorder::mcap_sink::SCENARIO_TOPIC;
+use record::topics::RUN_SCENARIO;
 
 /// `hil replay`'s arguments.
 #[derive(Debug, clap::Args)]
@@ -170,11 +170,9 @@ pub fn diagnose_file(
 pub fn scenario_of(messages: &[record::RecordedMessage]) -> Result<scenario::Scenario> {
     let m = messages
         .iter()
-        .find(|m| m.topic == SCENARIO_TOPIC)
+        .find(|m| m.topic == RUN_SCENARIO)
         .ok_or_else(|| {
-            anyhow!(
-                "no {SCENARIO_TOPIC} message (the recording is empty or was not written by hil)"
-            )
+            anyhow!("no {RUN_SCENARIO} message (the recording is empty or was not written by hil)")
         })?;
     // Owned strings: a borrowed `ScenarioRecord` cannot hold a name with JSON escapes.
     #[derive(serde::Deserialize)]

@@ -118,17 +118,6 @@ pub enum GcsSilencePolicy {
     Recover,
 }
 
-impl GcsSilencePolicy {
-    /// The name used in scenario files and by `payload --gcs-silence`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Continue => "continue",
-            Self::Hold => "hold",
-            Self::Recover => "recover",
-        }
-    }
-}
-
 /// Which velocity-obstacle construction the avoidance uses against other UAVs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
