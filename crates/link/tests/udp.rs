@@ -44,7 +44,7 @@ fn command(seq: u64) -> VelocityCommand {
 }
 
 fn wire_command(sender: u32, seq: u64, k: Option<&Key>) -> Vec<u8> {
-    let msg = Message::Command(proto::uav_to_plant::VelocityCommand {
+    let msg = Message::VelocityCommand(proto::uav_to_plant::VelocityCommand {
         t_s: 1.0,
         velocity: [9.0, 9.0, 9.0],
     });

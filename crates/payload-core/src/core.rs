@@ -559,10 +559,11 @@ impl Payload {
             self.next_command_s = next_deadline(self.next_command_s, now_s, rates.command_hz);
             let velocity = self.command(now_s);
             self.counters.commands_sent += 1;
-            self.transmits.push_back(Transmit::Command(VelocityCommand {
-                t_s: now_s,
-                velocity: velocity.to_array(),
-            }));
+            self.transmits
+                .push_back(Transmit::VelocityCommand(VelocityCommand {
+                    t_s: now_s,
+                    velocity: velocity.to_array(),
+                }));
         }
         if now_s >= self.next_heartbeat_s {
             self.next_heartbeat_s = next_deadline(self.next_heartbeat_s, now_s, rates.heartbeat_hz);

@@ -13,7 +13,7 @@
 //! uav.handle_state(0.0, StateSample { t_s: 0.0, position: [-260.0, -80.0, 0.0], velocity: [0.0; 3] });
 //! // On the ground with no mission, the first command is to stay put.
 //! match uav.poll_transmit() {
-//!     Some(Transmit::Command(c)) => assert_eq!(c.velocity, [0.0; 3]),
+//!     Some(Transmit::VelocityCommand(c)) => assert_eq!(c.velocity, [0.0; 3]),
 //!     other => panic!("expected a command, got {other:?}"),
 //! }
 //! ```

@@ -9,7 +9,7 @@ use crate::roadmap::PathKind;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Transmit {
     /// Velocity command for the plant (over the plant link).
-    Command(proto::uav_to_plant::VelocityCommand),
+    VelocityCommand(proto::uav_to_plant::VelocityCommand),
     /// Fused heartbeat for the mesh (over the radio).
     Heartbeat(proto::uav_to_uav::Heartbeat),
     /// Status for the GCS and the recorder.

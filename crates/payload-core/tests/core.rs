@@ -61,7 +61,7 @@ impl Bench {
         };
         self.uav.handle_state(self.t, sample);
         while let Some(tx) = self.uav.poll_transmit() {
-            if let Transmit::Command(c) = &tx {
+            if let Transmit::VelocityCommand(c) = &tx {
                 self.velocity = c.velocity;
             }
             self.transmits.push(tx);
@@ -149,7 +149,7 @@ fn rates_follow_the_mission_command_4_hz_and_heartbeat_1_hz() {
     let commands = b
         .transmits
         .iter()
-        .filter(|t| matches!(t, Transmit::Command(_)))
+        .filter(|t| matches!(t, Transmit::VelocityCommand(_)))
         .count();
     let heartbeats = b
         .transmits
@@ -278,7 +278,7 @@ fn a_stale_plant_commands_zero_velocity_and_recovers() {
     );
     let mut last = None;
     while let Some(tx) = b.uav.poll_transmit() {
-        if let Transmit::Command(c) = tx {
+        if let Transmit::VelocityCommand(c) = tx {
             last = Some(c.velocity);
         }
     }

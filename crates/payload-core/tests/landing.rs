@@ -79,7 +79,7 @@ fn a_uav_dodging_while_it_descends_lands_on_its_pad() {
             next_heartbeat = t + 1.0;
         }
         while let Some(tx) = uav.poll_transmit() {
-            if let Transmit::Command(c) = tx {
+            if let Transmit::VelocityCommand(c) = tx {
                 v = c.velocity;
             }
         }

@@ -120,7 +120,7 @@ fn a_neighbour_that_fell_silent_in_the_way_is_kept_clear_of_until_it_has_landed(
             nb.step(s);
         }
         while let Some(tx) = uav.poll_transmit() {
-            if let Transmit::Command(c) = tx {
+            if let Transmit::VelocityCommand(c) = tx {
                 v = c.velocity;
             }
         }

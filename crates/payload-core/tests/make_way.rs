@@ -100,7 +100,7 @@ impl Flight {
         let mut sent = Vec::new();
         while let Some(tx) = self.uav.poll_transmit() {
             match tx {
-                Transmit::Command(c) => self.v = c.velocity,
+                Transmit::VelocityCommand(c) => self.v = c.velocity,
                 Transmit::Heartbeat(h) => sent.push(h),
                 _ => {}
             }

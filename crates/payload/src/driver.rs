@@ -178,7 +178,7 @@ impl Driver {
         let now_us = net::wall_us();
         while let Some(tx) = self.core.poll_transmit() {
             match tx {
-                Transmit::Command(c) => {
+                Transmit::VelocityCommand(c) => {
                     self.command_seq += 1;
                     let command = link::VelocityCommand::from_wire(self.command_seq, &c);
                     if let Err(e) = self.link.send_command(&command) {

@@ -231,7 +231,7 @@ fn drain_commands(
                     last_command_s.insert(id, (t, Instant::now()));
                     pacer.commanded(id, c.t_s, t);
                     if world.submit_command(id, c.velocity, c.t_s).is_ok() {
-                        tap.send(&Message::Command(c.to_wire()), Some(id));
+                        tap.send(&Message::VelocityCommand(c.to_wire()), Some(id));
                     }
                 }
                 Ok(None) => break,

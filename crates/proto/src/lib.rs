@@ -17,7 +17,7 @@
 //! let key = Key::from_bytes([7; 32]);
 //! let mut signer = Signer::new(113, Some(key.clone()));
 //! let mut verifier = Verifier::new(Some(key), VerifyConfig::default());
-//! let msg = Message::Command(VelocityCommand { t_s: 1.5, velocity: [5.0, 0.0, 0.0] });
+//! let msg = Message::VelocityCommand(VelocityCommand { t_s: 1.5, velocity: [5.0, 0.0, 0.0] });
 //!
 //! let datagram = signer.seal(1_000_000, &msg).unwrap();
 //! let (header, got) = verifier.open(1_000_100, &datagram).unwrap();
@@ -72,7 +72,7 @@ pub enum Message {
     /// Plant → UAV state sample.
     State(plant_to_uav::StateSample),
     /// UAV → plant velocity command.
-    Command(uav_to_plant::VelocityCommand),
+    VelocityCommand(uav_to_plant::VelocityCommand),
     /// UAV → plant bridge hello.
     BridgeHello(uav_to_plant::BridgeHello),
     /// Air → recorder delivery report.
@@ -95,8 +95,8 @@ pub enum Kind {
     Status = 3,
     /// [`Message::State`].
     State = 4,
-    /// [`Message::Command`].
-    Command = 5,
+    /// [`Message::VelocityCommand`].
+    VelocityCommand = 5,
     /// [`Message::BridgeHello`].
     BridgeHello = 6,
     /// [`Message::Air`].
@@ -114,7 +114,7 @@ impl Kind {
         Kind::Heartbeat,
         Kind::Status,
         Kind::State,
-        Kind::Command,
+        Kind::VelocityCommand,
         Kind::BridgeHello,
         Kind::Air,
         Kind::Decision,
@@ -127,14 +127,14 @@ impl Kind {
     }
 
     /// Its name in the summary's message counts and in the processes' counters (`velocity_command`
-    /// for [`Kind::Command`], `gcs_command` for [`Kind::Gcs`], `air_delivery` for [`Kind::Air`]).
+    /// for [`Kind::VelocityCommand`], `gcs_command` for [`Kind::Gcs`], `air_delivery` for [`Kind::Air`]).
     pub fn name(self) -> &'static str {
         match self {
             Kind::Gcs => "gcs_command",
             Kind::Heartbeat => "heartbeat",
             Kind::Status => "status",
             Kind::State => "state",
-            Kind::Command => "velocity_command",
+            Kind::VelocityCommand => "velocity_command",
             Kind::BridgeHello => "bridge_hello",
             Kind::Air => "air_delivery",
             Kind::Decision => "decision",
@@ -151,7 +151,7 @@ impl Message {
             Message::Heartbeat(_) => Kind::Heartbeat,
             Message::Status(_) => Kind::Status,
             Message::State(_) => Kind::State,
-            Message::Command(_) => Kind::Command,
+            Message::VelocityCommand(_) => Kind::VelocityCommand,
             Message::BridgeHello(_) => Kind::BridgeHello,
             Message::Air(_) => Kind::Air,
             Message::Decision(_) => Kind::Decision,

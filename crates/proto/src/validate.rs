@@ -34,7 +34,7 @@ pub(crate) fn validate(sender: u32, msg: &Message) -> Result<(), Invalid> {
             finite("position", &s.position)?;
             finite("velocity", &s.velocity)
         }
-        Message::Command(c) => {
+        Message::VelocityCommand(c) => {
             finite("t_s", &[c.t_s])?;
             finite("velocity", &c.velocity)
         }

@@ -63,7 +63,7 @@ fn samples() -> Vec<(&'static str, u32, Message)> {
         (
             "command",
             113,
-            Message::Command(VelocityCommand {
+            Message::VelocityCommand(VelocityCommand {
                 t_s: 1.0,
                 velocity: [5.0, 0.0, 0.0],
             }),

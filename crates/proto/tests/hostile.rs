@@ -8,7 +8,7 @@ use proto::uav_to_uav::{ENTRY_WIRE_LEN, Heartbeat};
 use proto::{DecodeError, HEADER_LEN, Invalid, Kind, MAX_DATAGRAM, Message, decode, encode};
 
 fn command() -> Message {
-    Message::Command(VelocityCommand {
+    Message::VelocityCommand(VelocityCommand {
         t_s: 1.0,
         velocity: [1.0, 2.0, 3.0],
     })
@@ -33,7 +33,7 @@ fn header_is_31_bytes_and_matches_the_documented_layout() {
     assert_eq!(bytes.len(), HEADER_LEN + 8 + 24);
     assert_eq!(
         &bytes[..HEADER_LEN],
-        &raw(Kind::Command as u8, 0, 113, 32, &[])[..]
+        &raw(Kind::VelocityCommand as u8, 0, 113, 32, &[])[..]
     );
 }
 
@@ -137,7 +137,7 @@ fn nan_and_infinity_are_rejected_on_decode_and_encode() {
             "{offset}"
         );
     }
-    let nan = Message::Command(VelocityCommand {
+    let nan = Message::VelocityCommand(VelocityCommand {
         t_s: f64::NAN,
         velocity: [0.0; 3],
     });

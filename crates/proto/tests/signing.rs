@@ -16,7 +16,7 @@ fn key() -> Key {
     Key::from_bytes([0x42; 32])
 }
 fn command() -> Message {
-    Message::Command(VelocityCommand {
+    Message::VelocityCommand(VelocityCommand {
         t_s: 1.0,
         velocity: [1.0, 2.0, 3.0],
     })
@@ -33,7 +33,7 @@ fn good_datagram_verifies() {
     let (h, m) = v.open(10 * S, &bytes).unwrap();
     assert_eq!(
         (h.kind, h.sender, h.seq, h.timestamp_us, h.signed),
-        (Kind::Command, 113, 0, 10 * S, true)
+        (Kind::VelocityCommand, 113, 0, 10 * S, true)
     );
     assert_eq!(m, command());
     assert_eq!(*v.counters(), RejectCounters::default());
@@ -237,7 +237,7 @@ fn signer_numbers_and_stamps_strictly_increasing() {
     }
     assert_eq!(last, Some(6 * S));
     // An encode error consumes neither the sequence number nor the timestamp.
-    let nan = Message::Command(VelocityCommand {
+    let nan = Message::VelocityCommand(VelocityCommand {
         t_s: f64::NAN,
         velocity: [0.0; 3],
     });

@@ -95,7 +95,7 @@ impl Topic {
             Self::GcsCommand => Some(Kind::Gcs),
             Self::AirDelivery => Some(Kind::Air),
             Self::PlantState(_) => Some(Kind::State),
-            Self::UavCmd(_) => Some(Kind::Command),
+            Self::UavCmd(_) => Some(Kind::VelocityCommand),
             Self::UavHeartbeat(_) => Some(Kind::Heartbeat),
             Self::UavStatus(_) => Some(Kind::Status),
             Self::UavDecision(_) => Some(Kind::Decision),
@@ -207,7 +207,7 @@ mod tests {
 
     #[test]
     fn the_summary_counts_messages_not_bytes_views_or_truth() {
-        assert_eq!(Topic::UavCmd(1).counted_as(), Some(Kind::Command));
+        assert_eq!(Topic::UavCmd(1).counted_as(), Some(Kind::VelocityCommand));
         assert_eq!(Topic::GcsCommand.counted_as(), Some(Kind::Gcs));
         assert_eq!(Topic::PlantTruth(1).counted_as(), None);
         assert_eq!(Topic::NetRaw.counted_as(), None);

@@ -240,7 +240,7 @@ impl Decoder {
         match &message {
             Message::State(sample) => sink.record(t, Recorded::State { id, sample }),
             Message::Truth(sample) => sink.record(t, Recorded::Truth { id, sample }),
-            Message::Command(command) => sink.record(t, Recorded::Command { id, command }),
+            Message::VelocityCommand(command) => sink.record(t, Recorded::Command { id, command }),
             Message::Heartbeat(heartbeat) => sink.record(
                 t,
                 Recorded::Heartbeat {

@@ -94,7 +94,7 @@ impl Node {
                     _,
                     Message::Status(_)
                     | Message::State(_)
-                    | Message::Command(_)
+                    | Message::VelocityCommand(_)
                     | Message::BridgeHello(_)
                     | Message::Air(_)
                     | Message::Decision(_)
@@ -138,7 +138,7 @@ impl Node {
         let mut out = Vec::new();
         while let Some(tx) = self.payload.poll_transmit() {
             match tx {
-                Transmit::Command(command) => {
+                Transmit::VelocityCommand(command) => {
                     sink.record(
                         t,
                         Recorded::Command {
@@ -146,7 +146,10 @@ impl Node {
                             command: &command,
                         },
                     );
-                    counts.entry(Kind::Command.name().into()).or_default().sent += 1;
+                    counts
+                        .entry(Kind::VelocityCommand.name().into())
+                        .or_default()
+                        .sent += 1;
                     out.push(Routed::Command(command.velocity));
                 }
                 Transmit::Heartbeat(heartbeat) => {

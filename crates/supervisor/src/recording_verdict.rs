@@ -213,7 +213,7 @@ fn add_sender_counts(
             let c = &v["counters"];
             add(Kind::Heartbeat.name(), "sent", &c["heartbeats_sent"]);
             add(Kind::Status.name(), "sent", &c["heartbeats_sent"]);
-            add(Kind::Command.name(), "sent", &c["commands_sent"]);
+            add(Kind::VelocityCommand.name(), "sent", &c["commands_sent"]);
             add(Kind::Decision.name(), "sent", &v["decisions_sent"]);
             let rejected: u64 = c["rejected"]
                 .as_object()

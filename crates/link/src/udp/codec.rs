@@ -52,7 +52,7 @@ impl Sealer {
         c: &VelocityCommand,
         key: Option<&Key>,
     ) -> Result<Vec<u8>, LinkError> {
-        let msg = Message::Command(c.to_wire());
+        let msg = Message::VelocityCommand(c.to_wire());
         seal(id, c.seq, self.stamp(), &msg, key)
     }
 
@@ -102,7 +102,7 @@ impl Opener {
         let (h, msg): (Header, Message) = self.verifier.open(now_us(), bytes)?;
         let incoming = match msg {
             Message::State(s) => Incoming::State(StateSample::from_wire(h.seq, &s)),
-            Message::Command(c) => Incoming::Command(VelocityCommand::from_wire(h.seq, &c)),
+            Message::VelocityCommand(c) => Incoming::Command(VelocityCommand::from_wire(h.seq, &c)),
             Message::BridgeHello(_) => Incoming::Hello,
             // Not plant-link traffic: a verified datagram of another kind sent to the bridge.
             Message::Gcs(_)

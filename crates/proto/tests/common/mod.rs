@@ -350,7 +350,7 @@ pub fn any_message() -> BoxedStrategy<(u32, Message)> {
         )),
         (any::<u32>(), finite(), v3()).prop_map(|(s, t_s, velocity)| (
             s,
-            Message::Command(VelocityCommand { t_s, velocity })
+            Message::VelocityCommand(VelocityCommand { t_s, velocity })
         )),
         any::<u32>().prop_map(|s| (s, Message::BridgeHello(BridgeHello {}))),
         (any::<u32>(), any_air()).prop_map(|(s, m)| (s, Message::Air(m))),
