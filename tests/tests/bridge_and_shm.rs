@@ -78,7 +78,7 @@ fn one_uav_on_the_udp_bridge_completes_with_the_others_on_shm() {
     common::assert_run_left_nothing(&out);
     let cmd = cmdline_22.expect("the payload of UAV 22 was seen running");
     assert!(
-        cmd.contains("--plant udp://"),
+        cmd.contains("--plant=udp://"),
         "UAV 22's payload did not use the bridge: {cmd}"
     );
     let s = common::summary(&out);
