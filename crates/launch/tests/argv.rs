@@ -115,9 +115,8 @@ fn plant_options_round_trip_with_a_list() {
     });
 }
 
-#[test]
-fn recorder_options_round_trip() {
-    round_trips(RecordArgs {
+fn recorder_options() -> RecordArgs {
+    RecordArgs {
         scenario: "paper-case3".into(),
         listen: addr(23002),
         groups: GroupArgs {
@@ -128,7 +127,12 @@ fn recorder_options_round_trip() {
         out: PathBuf::from("out/run/run.mcap"),
         swarm_key: no_key(),
         counters_out: None,
-    });
+    }
+}
+
+#[test]
+fn recorder_options_round_trip() {
+    round_trips(recorder_options());
 }
 
 #[test]
@@ -136,16 +140,8 @@ fn a_path_that_is_not_text_is_an_error_not_a_wrong_flag() {
     use std::os::unix::ffi::OsStrExt;
     let bad = PathBuf::from(std::ffi::OsStr::from_bytes(b"/tmp/\xff.key"));
     let options = RecordArgs {
-        scenario: "paper-case3".into(),
-        listen: addr(23002),
-        groups: GroupArgs {
-            downlink: group(23003),
-            uplink: group(23004),
-            interface: Ipv4Addr::LOCALHOST,
-        },
-        out: PathBuf::from("run.mcap"),
         swarm_key: KeyArgs::file(bad),
-        counters_out: None,
+        ..recorder_options()
     };
     assert!(to_argv(&options).is_err());
 }

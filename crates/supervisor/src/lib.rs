@@ -110,6 +110,16 @@ pub fn run(args: RunArgs) -> Result<verdict::summary::Summary> {
         counters: counters.clone(),
     };
 
+    // Every command line first: a bad one stops the run before any process is started.
+    let recorder_argv = commands.recorder()?;
+    let plant_argv = commands.plant()?;
+    let payload_argvs = (scenario.uavs.iter())
+        .filter(|u| !args.external_uavs.contains(&u.id))
+        .map(|u| Ok((u.id, commands.payload(u.id, &scenario.params)?)))
+        .collect::<Result<Vec<_>>>()?;
+    let gcs_argv = commands.gcs(false)?;
+    let gcs_resume_argv = commands.gcs(true)?;
+
     let mut procs: Vec<Proc> = Vec::new();
     let started = Instant::now();
     // The recorder first, so it hears everything; then the plant, the payloads, the GCS.
@@ -117,25 +127,22 @@ pub fn run(args: RunArgs) -> Result<verdict::summary::Summary> {
         Role::Recorder,
         "recorder".into(),
         &bins.hil,
-        &commands.recorder()?,
+        &recorder_argv,
         &logs,
     )?);
     procs.push(Proc::spawn(
         Role::Plant,
         "plant".into(),
         &bins.hil,
-        &commands.plant()?,
+        &plant_argv,
         &logs,
     )?);
-    for u in &scenario.uavs {
-        if args.external_uavs.contains(&u.id) {
-            continue;
-        }
+    for (id, argv) in &payload_argvs {
         procs.push(Proc::spawn(
-            Role::Payload(u.id),
-            format!("payload-{}", u.id),
+            Role::Payload(*id),
+            format!("payload-{id}"),
             &bins.payload,
-            &commands.payload(u.id, &scenario.params)?,
+            argv,
             &logs,
         )?);
     }
@@ -143,7 +150,7 @@ pub fn run(args: RunArgs) -> Result<verdict::summary::Summary> {
         Role::Gcs,
         "gcs".into(),
         &bins.gcs,
-        &commands.gcs(false)?,
+        &gcs_argv,
         &logs,
     )?);
 
@@ -254,7 +261,7 @@ pub fn run(args: RunArgs) -> Result<verdict::summary::Summary> {
                 Role::Gcs,
                 format!("gcs-{gcs_restarts}"),
                 &bins.gcs,
-                &commands.gcs(true)?,
+                &gcs_resume_argv,
                 &logs,
             )?;
             if let Some(slot) = procs.iter_mut().find(|p| p.role == Role::Gcs) {
