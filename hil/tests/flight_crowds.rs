@@ -1,6 +1,6 @@
-//! Crowds under `hil sim` with the default 1 Hz heartbeats: antipodal circles (every UAV flies
-//! to the opposite point, so all meet in the middle) and a column of eight UAVs that must all
-//! get round the same wall. Every run must complete with no pair closer than the safe distance
+//! Crowds under `hil sim` with the default 1 Hz heartbeats: antipodal circles of 8 to 256 UAVs
+//! (every UAV flies to the opposite point, so all meet in the middle) and a column of eight UAVs
+//! that must all get round the same wall. Every run must complete with no pair closer than the safe distance
 //! and no UAV within R of the wall on ground truth, within a bounded extra time.
 
 use recorder::sink::NullSink;
@@ -93,6 +93,20 @@ fn antipodal_circles_of_8_and_32_all_arrive_apart() {
     // Everyone meets in the middle: the crowd's detours, not the distance, set the time.
     assert_flies_apart(&antipodal(8, 200.0), 2.0);
     assert_flies_apart(&antipodal(32, 400.0), 2.0);
+}
+
+/// Slow in a debug build (N = 256 is 1,236 s of flight for 256 UAVs: minutes even in release),
+/// so run on demand: `cargo test --release -p hil --test flight_crowds -- --ignored`.
+#[test]
+#[ignore = "minutes of simulation: cargo test --release -p hil --test flight_crowds -- --ignored"]
+fn antipodal_circles_of_128_and_256_all_arrive_apart() {
+    let runs: Vec<_> = [(128, 1200.0), (256, 2400.0)]
+        .into_iter()
+        .map(|(n, r)| std::thread::spawn(move || assert_flies_apart(&antipodal(n, r), 2.0)))
+        .collect();
+    for run in runs {
+        run.join().expect("an antipodal circle flies apart");
+    }
 }
 
 #[test]
