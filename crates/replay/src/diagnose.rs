@@ -7,6 +7,7 @@ use record::RecordedMessage;
 use serde::Serialize;
 
 use super::evidence::{self, Cause, Context, Evidence};
+use super::obstacles::{self, ObstacleViolation};
 use super::timeline::Timeline;
 use super::unfinished::{Unfinished, unfinished};
 use judge::{Judgement, MinSeparation};
@@ -86,10 +87,20 @@ pub struct Diagnosis {
     pub undecodable: BTreeMap<String, u64>,
     /// Violations, or the closest approaches when there are none (after the pair filter).
     pub encounters: Vec<Encounter>,
+    /// Obstacle violations with their causes (after the pair filter: those of its two UAVs).
+    pub obstacle_violations: Vec<ObstacleViolation>,
     /// Why UAVs did not finish their missions (`None`: all did).
     pub unfinished: Option<Unfinished>,
     /// The judge's verdict on the recording: the same as `hil run`'s and `hil sim`'s.
     pub judgement: Judgement,
+}
+
+impl Diagnosis {
+    /// No separation and no obstacle violation in the whole recording (whatever the pair
+    /// filter): what `hil replay`'s exit status 0 says.
+    pub fn clean(&self) -> bool {
+        self.violations == 0 && self.judgement.obstacle_violations.is_empty()
+    }
 }
 
 /// Diagnoses the `messages` of a run of `scenario`. `truncation` is the reader's reason when
@@ -142,6 +153,18 @@ pub fn diagnose(
     for e in &mut encounters {
         e.causes = causes(&timeline, scenario, e, options.window_s);
     }
+    let mut obstacle_violations = obstacles::diagnose(
+        &timeline,
+        scenario,
+        &analysis.judgement,
+        options.window_s,
+        analysis.end_s,
+    );
+    obstacle_violations.retain(|o| {
+        options
+            .pair
+            .is_none_or(|(a, b)| o.encounter.uav == a || o.encounter.uav == b)
+    });
     Diagnosis {
         scenario: scenario.name.clone(),
         duration_s: analysis.end_s,
@@ -153,6 +176,7 @@ pub fn diagnose(
         pair_filter: options.pair,
         undecodable: timeline.undecodable.clone(),
         encounters,
+        obstacle_violations,
         unfinished: unfinished(&timeline, &analysis.judgement),
         judgement: analysis.judgement,
     }

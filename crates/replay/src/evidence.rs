@@ -359,9 +359,17 @@ pub fn not_considered(cx: &Context<'_>, a: u32, b: u32) -> Option<Evidence> {
 
 /// `a`'s decisions in the window up to the encounter's end that found no admissible velocity.
 pub fn no_admissible(cx: &Context<'_>, a: u32) -> Option<Evidence> {
-    let ds = cx
-        .timeline
-        .decisions_in(a, cx.at_s - cx.window_s, cx.t_end_s);
+    no_admissible_between(cx.timeline, a, cx.at_s - cx.window_s, cx.t_end_s)
+}
+
+/// [`Evidence::NoAdmissibleVelocity`] of `a`'s decisions in `from_s..=to_s`, if any had none.
+pub(crate) fn no_admissible_between(
+    t: &Timeline,
+    a: u32,
+    from_s: f64,
+    to_s: f64,
+) -> Option<Evidence> {
+    let ds = t.decisions_in(a, from_s, to_s);
     let mut fallbacks: BTreeMap<String, u64> = BTreeMap::new();
     let mut since_s = None;
     let mut count = 0;
@@ -485,7 +493,7 @@ pub fn reason_name(r: DropReason) -> &'static str {
     }
 }
 
-fn fallback_name(f: &Fallback) -> &'static str {
+pub(crate) fn fallback_name(f: &Fallback) -> &'static str {
     match f {
         Fallback::SideRuleRelaxed => "side_rule_relaxed",
         Fallback::AccelerationLimitExceeded { .. } => "acceleration_limit_exceeded",

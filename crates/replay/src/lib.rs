@@ -5,9 +5,9 @@
 //! $ hil sim paper-case3 --out out/c3 && hil replay out/c3/run.mcap --pair 0-1
 //! run: paper-case3 — 148.9 s recorded, safe distance 15.0 m
 //! min separation: 18.0 m between 0 and 1 at 79.4 s
-//! violations: 0
+//! violations: 0 (separation), 0 (obstacle)
 //! (only pair 0-1)
-//! no violation; closest approaches (1):
+//! no separation violation; closest approaches (1):
 //!
 //! closest approach 0-1: 18.0 m at 79.4 s
 //!   - dropped link: 2 of 10 heartbeats from 1 to 0 dropped in 69.4–79.4 s (8 delivered), ...
@@ -20,16 +20,23 @@
 //! With `--verify`, every recorded decision is also made again from its recorded inputs and
 //! compared ([`verify`]).
 //!
-//! Exit status: 0 no violation, 1 violations, 2 the recording could not be read, 3 (with
-//! `--verify`) recorded decisions did not come out the same.
+//! Obstacle violations are listed after the pairs' ([`obstacles`]: whether the avoidance had
+//! the obstacle among its constraints, chose a velocity inside its cone, or the UAV flew off its
+//! commands).
+//!
+//! Exit status: 0 no violation, 1 violations (separation or obstacle), 2 the recording could not
+//! be read, 3 (with `--verify`) recorded decisions did not come out the same.
 
 pub mod diagnose;
 pub mod evidence;
+pub mod obstacles;
 pub mod print;
 pub mod timeline;
 pub mod unfinished;
 pub mod verify;
 
+#[cfg(test)]
+mod obstacle_tests;
 #[cfg(test)]
 mod tests;
 
@@ -82,12 +89,12 @@ fn parse_pair(s: &str) -> Result<(u32, u32), String> {
     Ok((a.min(b), a.max(b)))
 }
 
-/// Runs `hil replay`: 0 no violation, 1 violations, 2 error (reported on stderr), 3 decisions
-/// not reproduced (`--verify`).
+/// Runs `hil replay`: 0 no violation, 1 violations (separation or obstacle), 2 error (reported
+/// on stderr), 3 decisions not reproduced (`--verify`).
 pub fn run(args: ReplayArgs) -> ExitCode {
     match try_run(&args) {
         Ok((_, Some(v))) if !v.reproduced() => ExitCode::from(3),
-        Ok((d, _)) if d.violations == 0 => ExitCode::SUCCESS,
+        Ok((d, _)) if d.clean() => ExitCode::SUCCESS,
         Ok(_) => ExitCode::from(1),
         Err(e) => {
             eprintln!("hil replay: error: {e:#}");

@@ -164,7 +164,8 @@ pub fn cause_text(uav: u32, other: u32, e: &Evidence) -> String {
     }
 }
 
-fn counts(m: &BTreeMap<String, u64>) -> String {
+/// `name count, …` of a count table.
+pub(crate) fn counts(m: &BTreeMap<String, u64>) -> String {
     m.iter()
         .map(|(k, v)| format!("{k} {v}"))
         .collect::<Vec<_>>()
@@ -202,7 +203,12 @@ pub fn render(d: &Diagnosis) -> String {
         }
         None => s += "min separation: no co-altitude airborne pair\n",
     }
-    let _ = writeln!(s, "violations: {}", d.violations);
+    let _ = writeln!(
+        s,
+        "violations: {} (separation), {} (obstacle)",
+        d.violations,
+        d.judgement.obstacle_violations.len()
+    );
     if let Some((a, b)) = d.pair_filter {
         let _ = writeln!(s, "(only pair {a}-{b})");
     }
@@ -212,7 +218,7 @@ pub fn render(d: &Diagnosis) -> String {
     if d.violations == 0 && !d.encounters.is_empty() {
         let _ = writeln!(
             s,
-            "no violation; closest approaches ({}):",
+            "no separation violation; closest approaches ({}):",
             d.encounters.len()
         );
     }
@@ -243,6 +249,31 @@ pub fn render(d: &Diagnosis) -> String {
             }
         }
         for c in &e.causes {
+            let _ = writeln!(s, "  - {}", c.text);
+        }
+    }
+    for o in &d.obstacle_violations {
+        let e = &o.encounter;
+        let _ = writeln!(
+            s,
+            "\nOBSTACLE VIOLATION {} – obstacle {}: {:.1}–{:.1} s, least clearance {:.1} m at {:.1} s \
+             at ({:.1}, {:.1}){}{}",
+            e.uav,
+            e.obstacle,
+            e.t_start_s,
+            e.t_end_s,
+            e.min_clearance_m,
+            e.t_min_s,
+            e.at[0],
+            e.at[1],
+            if e.inside { ", INSIDE it" } else { "" },
+            if o.open_at_end {
+                " (still open when the recording ends)"
+            } else {
+                ""
+            }
+        );
+        for c in &o.causes {
             let _ = writeln!(s, "  - {}", c.text);
         }
     }

@@ -61,7 +61,8 @@ const GOOD: Run = Run {
     silent_from: 99.0,
 };
 
-fn msg<T: Serialize>(topic: &str, t: f64, v: &T) -> RecordedMessage {
+/// A recorded JSON message on `topic` at sim time `t`.
+pub(super) fn msg<T: Serialize>(topic: &str, t: f64, v: &T) -> RecordedMessage {
     RecordedMessage {
         topic: topic.into(),
         log_time_ns: (t * 1e9).round() as u64,
