@@ -12,7 +12,7 @@ use proto::uav_to_uav::{Entry, Heartbeat, UavMode, status};
 
 use crate::config::{GcsSilencePolicy, PayloadConfig};
 use crate::guidance;
-use crate::lost::{FleetModel, LostNeighbours, Watcher};
+use crate::lost::{FleetModel, LostNeighbours};
 use crate::make_way::MakeWay;
 use crate::mission::{Mission, Rates};
 use crate::navigator::{Navigator, Replan, Steer};
@@ -649,12 +649,7 @@ impl Payload {
             priority: self.priority(),
             radius_m,
         };
-        let watcher = Watcher {
-            position: position.truncate(),
-            velocity: velocity.truncate(),
-            safe_m: 2.0 * radius_m,
-        };
-        let hazards = self.lost_hazards(now_s, radius_m, &watcher);
+        let hazards = self.lost_hazards(now_s, radius_m);
         let neighbours: Vec<avoid::Neighbour> = self
             .fusion
             .neighbours(now_s)
@@ -714,7 +709,7 @@ impl Payload {
     /// the failsafe would have stopped them, as the avoidance sees them: UAVs that cannot
     /// manoeuvre (the own UAV takes all of the avoidance), their radius widened by how far from
     /// the prediction they may have stopped.
-    fn lost_hazards(&mut self, now_s: f64, radius_m: f64, own: &Watcher) -> Vec<avoid::Neighbour> {
+    fn lost_hazards(&mut self, now_s: f64, radius_m: f64) -> Vec<avoid::Neighbour> {
         let params = self.avoid_params();
         let fleet = FleetModel::new(
             1.0 / self.rates().heartbeat_hz,
@@ -722,7 +717,7 @@ impl Payload {
             self.config.ground_height_m,
         );
         self.lost
-            .hazards(now_s, &fleet, own)
+            .hazards(now_s, &fleet)
             .into_iter()
             .map(|h| avoid::Neighbour {
                 id: h.id,

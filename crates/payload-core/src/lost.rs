@@ -18,9 +18,7 @@
 //! A UAV that is only out of radio contact (its payload alive, still flying) looks the same
 //! from outside; the hazard is then a place the others keep clear of for a while: a detour, and
 //! one more UAV the own one avoids alone, which is why a heartbeat is overdue only once even a
-//! relayed copy must have come (see [`OVERDUE_PERIODS`]) — unless waiting that long would leave
-//! the own UAV too little time to brake clear of where the silent one stopped (a UAV trailing
-//! it on the same track: see [`LATE_PERIODS`]).
+//! relayed copy must have come (see [`OVERDUE_PERIODS`]).
 
 use std::collections::BTreeMap;
 
@@ -67,17 +65,6 @@ pub struct Hazard {
     pub spread_m: f64,
 }
 
-/// The own UAV as the early warning of a late heartbeat needs it (see [`LATE_PERIODS`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Watcher {
-    /// Where it is (m).
-    pub position: DVec2,
-    /// Its ground velocity now (m/s).
-    pub velocity: DVec2,
-    /// The distance it keeps from a neighbour's centre (m): the two radii.
-    pub safe_m: f64,
-}
-
 /// The last report of every neighbour heard, and the ones lost in the air.
 #[derive(Clone, Debug, Default)]
 pub struct LostNeighbours {
@@ -107,9 +94,9 @@ impl LostNeighbours {
 
     /// The lost neighbours still in the air at `now_s`, where the failsafe put them (those
     /// that must be on the ground by now are forgotten), then the heard ones whose heartbeat is
-    /// [`overdue`] for `own`, where it would have put them; call after
-    /// [`LostNeighbours::update`] of the same instant.
-    pub fn hazards(&mut self, now_s: f64, fleet: &FleetModel, own: &Watcher) -> Vec<Hazard> {
+    /// [`overdue`], where it would have put them; call after [`LostNeighbours::update`] of the
+    /// same instant.
+    pub fn hazards(&mut self, now_s: f64, fleet: &FleetModel) -> Vec<Hazard> {
         let mut out = Vec::new();
         self.lost
             .retain(|_, last| match predict(last, now_s, fleet) {
@@ -119,11 +106,7 @@ impl LostNeighbours {
                 }
                 None => false,
             });
-        out.extend(
-            self.heard
-                .values()
-                .filter_map(|e| overdue(e, now_s, fleet, own)),
-        );
+        out.extend(self.heard.values().filter_map(|e| overdue(e, now_s, fleet)));
         out
     }
 
@@ -145,65 +128,19 @@ impl LostNeighbours {
 /// random-encounters campaign rose from 4 runs to 7.)
 pub const OVERDUE_PERIODS: f64 = 2.0;
 
-/// A heartbeat is late this many periods after the last one: its direct copy did not come, a
-/// relayed one still may (see [`OVERDUE_PERIODS`]). A late neighbour already counts as maybe
-/// dead when waiting until it is overdue would be too late for the own UAV: flying on as now,
-/// it would come within the safe distance of where the neighbour would have stopped sooner
-/// than the wait plus the time to brake. (A UAV trailing another by 22 m at the same speed got
-/// the hazard 2 s after the other's payload died, and could no longer brake clear of it.)
-pub const LATE_PERIODS: f64 = 1.25;
-
-/// Where a neighbour that fusion still knows, but whose heartbeat is overdue — or late, and in
-/// `own`'s way (see [`LATE_PERIODS`]) — would be had its payload died: `None` while it is on
-/// the ground, while its failsafe cannot have engaged yet (it certainly flies on as reported),
-/// or once it would be on the ground.
+/// Where a neighbour that fusion still knows, but whose heartbeat is overdue, would be had its
+/// payload died: `None` while it is on the ground, while its failsafe cannot have engaged yet
+/// (it certainly flies on as reported), or once it would be on the ground.
 ///
 /// Fusion extrapolates every neighbour as if it flew on, for up to the heartbeat max age; a
 /// dead one has braked long before that. The avoidance keeps clear of both: this hazard is the
 /// other half of what the silence may mean.
-pub fn overdue(entry: &Entry, now_s: f64, fleet: &FleetModel, own: &Watcher) -> Option<Hazard> {
+pub fn overdue(entry: &Entry, now_s: f64, fleet: &FleetModel) -> Option<Hazard> {
     let age_s = now_s - entry.gps_time_s;
     let due_s = fleet.heartbeat_period_s * OVERDUE_PERIODS;
-    let late_s = fleet.heartbeat_period_s * LATE_PERIODS;
-    if !airborne(entry) || age_s <= late_s || age_s <= fleet.loss.after_s {
-        return None;
-    }
-    let hazard = predict(entry, now_s, fleet)?;
-    (age_s > due_s || waiting_is_too_late(&hazard, due_s - age_s, fleet, own)).then_some(hazard)
-}
-
-/// True when `own`, flying on at its velocity, would come within its safe distance of `hazard`
-/// before it could stop after waiting `wait_s` more.
-fn waiting_is_too_late(hazard: &Hazard, wait_s: f64, fleet: &FleetModel, own: &Watcher) -> bool {
-    let speed = own.velocity.length();
-    let brake_s = if fleet.accel_mps2 > 0.0 {
-        speed / fleet.accel_mps2
-    } else {
-        f64::INFINITY
-    };
-    let reach_m = own.safe_m + hazard.spread_m;
-    time_to_within(
-        hazard.position.truncate() - own.position,
-        own.velocity,
-        reach_m,
-    )
-    .is_some_and(|t| t < wait_s + brake_s)
-}
-
-/// When a point moving at `velocity` from the origin first comes within `reach_m` of `at`
-/// (zero if it is already), or `None` if it never does.
-fn time_to_within(at: DVec2, velocity: DVec2, reach_m: f64) -> Option<f64> {
-    let c = at.length_squared() - reach_m * reach_m;
-    if c <= 0.0 {
-        return Some(0.0);
-    }
-    let a = velocity.length_squared();
-    let b = at.dot(velocity);
-    let disc = b * b - a * c;
-    if a <= 0.0 || b <= 0.0 || disc < 0.0 {
-        return None;
-    }
-    Some((b - disc.sqrt()) / a)
+    (airborne(entry) && age_s > due_s && age_s > fleet.loss.after_s)
+        .then(|| predict(entry, now_s, fleet))
+        .flatten()
 }
 
 fn airborne(e: &Entry) -> bool {
@@ -286,15 +223,6 @@ mod tests {
         FleetModel::new(1.0, 2.0, 0.2)
     }
 
-    /// An own UAV hovering far off every track of these tests.
-    fn aside() -> Watcher {
-        Watcher {
-            position: DVec2::new(0.0, 500.0),
-            velocity: DVec2::ZERO,
-            safe_m: 15.0,
-        }
-    }
-
     #[test]
     fn a_neighbour_missing_from_fusion_in_the_air_is_lost_until_heard_again() {
         let mut lost = LostNeighbours::default();
@@ -317,7 +245,7 @@ mod tests {
         lost.update([landed, far].iter());
         lost.update([].iter());
         assert_eq!(lost.len(), 1);
-        assert_eq!(lost.hazards(14.0, &fleet(), &aside())[0].id, 8);
+        assert_eq!(lost.hazards(14.0, &fleet())[0].id, 8);
     }
 
     #[test]
@@ -325,52 +253,25 @@ mod tests {
         let f = fleet();
         let e = entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
         // Due again at 11 s, or relayed by 12 s: no news before.
-        assert_eq!(overdue(&e, 11.9, &f, &aside()), None);
+        assert_eq!(overdue(&e, 11.9, &f), None);
         // At 12.5 s: flown on, it is at 32.5 m; braked after 1 s, at 25 m: between the two.
-        let h = overdue(&e, 12.5, &f, &aside()).expect("overdue");
+        let h = overdue(&e, 12.5, &f).expect("overdue");
         assert!((h.position.x - 28.75).abs() < 1e-9, "{h:?}");
         assert!((h.spread_m - 3.75).abs() < 1e-9, "{h:?}");
         // Later the segment is the failsafe's: 25 m to 36.25 m, never beyond.
-        let h = overdue(&e, 20.0, &f, &aside()).expect("overdue");
+        let h = overdue(&e, 20.0, &f).expect("overdue");
         assert!((h.position.x - 30.625).abs() < 1e-9, "{h:?}");
         let mut landed = e;
         landed.mode = UavMode::Landed;
-        assert_eq!(overdue(&landed, 12.5, &f, &aside()), None);
-    }
-
-    #[test]
-    fn a_late_heartbeat_counts_early_only_for_a_uav_that_could_not_wait() {
-        let f = fleet();
-        let e = entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
-        let trailing = |x: f64| Watcher {
-            position: DVec2::new(x, 0.0),
-            velocity: DVec2::new(5.0, 0.0),
-            safe_m: 15.0,
-        };
-        // Late, not overdue: the directly heard copy is missing, a relayed one may still come.
-        assert_eq!(overdue(&e, 11.2, &f, &trailing(-2.0)), None, "not late yet");
-        // 22 m behind at the same speed: had the neighbour stopped, the own UAV is 2.4 s from
-        // its safe distance of the stop and needs 0.7 s of waiting plus 2.5 s of braking.
-        let h = overdue(&e, 11.3, &f, &trailing(-2.0)).expect("too late to wait");
-        assert!((h.position.x - 25.75).abs() < 1e-9, "{h:?}");
-        // 80 m behind, beside the track, or going away: it can wait for the overdue time.
-        assert_eq!(overdue(&e, 11.3, &f, &trailing(-60.0)), None);
-        assert_eq!(overdue(&e, 11.3, &f, &aside()), None);
-        let going_away = Watcher {
-            velocity: DVec2::new(-5.0, 0.0),
-            ..trailing(-2.0)
-        };
-        assert_eq!(overdue(&e, 11.3, &f, &going_away), None);
-        // Inside the safe distance of the stop already: now.
-        assert!(overdue(&e, 11.3, &f, &trailing(15.0)).is_some());
+        assert_eq!(overdue(&landed, 12.5, &f), None);
     }
 
     #[test]
     fn with_fast_heartbeats_a_missed_one_is_no_news_before_the_failsafe_can_engage() {
         let f = FleetModel::new(0.2, 2.0, 0.2);
         let e = entry(7, [20.0, 0.0, 30.0], [5.0, 0.0, 0.0], 10.0);
-        assert_eq!(overdue(&e, 10.9, &f, &aside()), None);
-        assert!(overdue(&e, 11.1, &f, &aside()).is_some());
+        assert_eq!(overdue(&e, 10.9, &f), None);
+        assert!(overdue(&e, 11.1, &f).is_some());
     }
 
     #[test]
@@ -380,18 +281,18 @@ mod tests {
         lost.update([].iter());
         let f = fleet();
         // Stopped between 20 + 5·1 = 25 and 20 + 5·2 + 25/4 = 36.25 m.
-        let h = lost.hazards(14.0, &f, &aside());
+        let h = lost.hazards(14.0, &f);
         assert_eq!(h.len(), 1);
         assert!((h[0].position.x - 30.625).abs() < 1e-9, "{h:?}");
         assert!((h[0].spread_m - 5.625).abs() < 1e-9, "{h:?}");
         assert_eq!(h[0].position.z, 30.0);
         assert_eq!(h[0].velocity, DVec3::ZERO);
         // Landing from 10 + 1 + 1 + 2.5 + 5 = 19.5 s at 1 m/s: 10 m lower at 29.5 s.
-        let h = lost.hazards(29.5, &f, &aside());
+        let h = lost.hazards(29.5, &f);
         assert!((h[0].position.z - 20.0).abs() < 1e-9, "{h:?}");
         assert_eq!(h[0].velocity, DVec3::new(0.0, 0.0, -1.0));
         // On the ground after 29.8 s of descent: forgotten.
-        assert!(lost.hazards(49.4, &f, &aside()).is_empty());
+        assert!(lost.hazards(49.4, &f).is_empty());
         assert!(lost.is_empty());
     }
 }
