@@ -56,12 +56,18 @@ impl Sink for JudgeSink<'_> {
     }
 }
 
-/// How many datagrams a `/net/rejected` record stands for (1 in recordings older than `count`).
+/// How many rejected datagrams a `/net/rejected` record gives the judge: its `count` (1 in
+/// recordings older than `count`), or none for a payload's own rejections (`receiver` set:
+/// `hil sim` records them), which reach the judge through the payload's status counters — as
+/// in the live [`JudgeSink`], so a recording replayed is judged as it was live.
 pub fn rejected_count(m: &RecordedMessage) -> u64 {
-    m.json::<serde_json::Value>()
-        .ok()
-        .and_then(|v| v["count"].as_u64())
-        .unwrap_or(1)
+    let Ok(v) = m.json::<serde_json::Value>() else {
+        return 1;
+    };
+    if v["receiver"].is_u64() {
+        return 0;
+    }
+    v["count"].as_u64().unwrap_or(1)
 }
 
 /// Shows the judge a recording, in log-time order. Positions are the ground truth
@@ -113,5 +119,32 @@ pub fn feed_recording(judge: &mut Judge, messages: &[RecordedMessage]) {
             | Topic::Scene
             | Topic::RunScenario => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rejected_count;
+    use record::RecordedMessage;
+
+    fn rejected(json: &str) -> RecordedMessage {
+        RecordedMessage {
+            topic: record::topics::NET_REJECTED.into(),
+            log_time_ns: 1_000_000_000,
+            encoding: "json".into(),
+            schema_name: None,
+            sequence: 0,
+            data: json.as_bytes().to_vec(),
+        }
+    }
+
+    #[test]
+    fn a_payloads_own_rejections_are_left_to_its_status_counters() {
+        let air = r#"{"receiver":null,"reason":"bad tag","len":40,"count":7}"#;
+        let payload = r#"{"receiver":3,"reason":"bad tag","len":40,"count":7}"#;
+        let old = r#"{"receiver":null,"reason":"bad tag","len":40}"#;
+        assert_eq!(rejected_count(&rejected(air)), 7);
+        assert_eq!(rejected_count(&rejected(payload)), 0);
+        assert_eq!(rejected_count(&rejected(old)), 1);
     }
 }
