@@ -1,7 +1,7 @@
 //! Crowds under `hil sim` with the default 1 Hz heartbeats: antipodal circles of 8 to 256 UAVs
 //! (every UAV flies to the opposite point, so all meet in the middle) and a column of eight UAVs
-//! that must all get round the same wall. Every run must complete with no pair closer than the safe distance
-//! and no UAV within R of the wall on ground truth, within a bounded extra time.
+//! that must all get round the same wall. Every run must complete with no pair closer than the
+//! safe distance and no UAV within R of the wall on ground truth, within a bounded extra time.
 
 use recorder::sink::NullSink;
 use scenario::{Obstacle, RouteMode, Scenario, Uav};

@@ -45,15 +45,26 @@ struct Decisions {
     broken: bool,
     /// The chosen velocity's offset from the flown one (m/s, north).
     commanded_north_mps: f64,
+    /// That offset changes sign from one decision to the next (a manoeuvre, not a drift).
+    alternating: bool,
+    /// Decisions are recorded at all.
+    recorded: bool,
 }
 
 const SEEN: Decisions = Decisions {
     constrained_from_s: 0.0,
     broken: false,
     commanded_north_mps: 0.0,
+    alternating: false,
+    recorded: true,
 };
 
-fn decision(t: f64, run: &Decisions) -> Decision {
+fn decision(t: f64, k: u32, run: &Decisions) -> Decision {
+    let sign = if run.alternating && (k / 25) % 2 == 1 {
+        -1.0
+    } else {
+        1.0
+    };
     let constraints = (t >= run.constrained_from_s)
         .then_some(Constraint {
             source: Source::Obstacle {
@@ -78,7 +89,7 @@ fn decision(t: f64, run: &Decisions) -> Decision {
             DecisionMode::Avoiding
         },
         desired: DVec3::new(5.0, 0.0, 0.0),
-        chosen: DVec3::new(5.0, run.commanded_north_mps, 0.0),
+        chosen: DVec3::new(5.0, sign * run.commanded_north_mps, 0.0),
         cost: 0.0,
         candidates_tried: 10,
         constraints,
@@ -94,6 +105,10 @@ fn decision(t: f64, run: &Decisions) -> Decision {
 }
 
 fn diagnosis(circle_y: f64, plant: &str, run: Decisions) -> Diagnosis {
+    diagnosis_with(circle_y, plant, run, &Options::default())
+}
+
+fn diagnosis_with(circle_y: f64, plant: &str, run: Decisions, options: &Options) -> Diagnosis {
     let mut messages = Vec::new();
     for k in 0..=200 {
         let t = f64::from(k) * 0.1;
@@ -106,16 +121,11 @@ fn diagnosis(circle_y: f64, plant: &str, run: Decisions) -> Diagnosis {
         if k % 10 == 0 {
             messages.push(msg("/uav/1/status", t, &serde_json::json!({})));
         }
-        if k % 25 == 0 {
-            messages.push(msg("/uav/1/decision", t, &decision(t, &run)));
+        if k % 25 == 0 && run.recorded {
+            messages.push(msg("/uav/1/decision", t, &decision(t, k, &run)));
         }
     }
-    diagnose(
-        &messages,
-        &scenario(circle_y, plant),
-        None,
-        &Options::default(),
-    )
+    diagnose(&messages, &scenario(circle_y, plant), None, options)
 }
 
 fn kinds(d: &Diagnosis) -> Vec<&'static str> {
@@ -128,6 +138,7 @@ fn kinds(d: &Diagnosis) -> Vec<&'static str> {
             ObstacleEvidence::NoAdmissibleVelocity { .. } => "no_admissible",
             ObstacleEvidence::ConstraintBroken { .. } => "broken",
             ObstacleEvidence::OffCommand { .. } => "off_command",
+            ObstacleEvidence::NoDecisions { .. } => "no_decisions",
             ObstacleEvidence::Unexplained => "unexplained",
         })
         .collect()
@@ -246,4 +257,47 @@ fn flying_off_the_commands_in_wind_quotes_the_plant() {
     let text = &d.obstacle_violations[0].causes[0].text;
     assert!(text.contains("(0.00, 2.00) m/s off"), "{text}");
     assert!(text.contains("wind_mps = [0.00, 2.00, 0.00]"), "{text}");
+}
+
+#[test]
+fn a_manoeuvre_is_not_flying_off_the_commands() {
+    // Commands 2 m/s either side of the flown track in turn: no drift on average.
+    let d = diagnosis(
+        20.0,
+        "",
+        Decisions {
+            commanded_north_mps: 2.0,
+            alternating: true,
+            ..SEEN
+        },
+    );
+    assert_eq!(kinds(&d), ["unexplained"]);
+}
+
+#[test]
+fn without_decisions_in_the_window_nothing_is_claimed_about_them() {
+    let d = diagnosis(
+        20.0,
+        "",
+        Decisions {
+            recorded: false,
+            ..SEEN
+        },
+    );
+    assert_eq!(kinds(&d), ["no_decisions"]);
+}
+
+#[test]
+fn a_pair_filter_keeps_only_its_uavs_obstacle_violations_but_the_verdict_counts_all() {
+    let only = |pair| Options {
+        pair: Some(pair),
+        ..Options::default()
+    };
+    let other = diagnosis_with(20.0, "", SEEN, &only((2, 3)));
+    assert!(other.obstacle_violations.is_empty());
+    assert!(!other.clean(), "the run still has an obstacle violation");
+    assert!(super::print::render(&other).contains("1 (obstacle)"));
+    let mine = diagnosis_with(20.0, "", SEEN, &only((1, 3)));
+    assert_eq!(mine.obstacle_violations.len(), 1);
+    assert!(super::print::render(&mine).contains("no pair encounter to explain"));
 }

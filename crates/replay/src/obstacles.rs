@@ -95,19 +95,28 @@ pub enum ObstacleEvidence {
         from_s: f64,
         /// Window end (s).
         to_s: f64,
-        /// Mean of true velocity minus command over the window, horizontal (m/s).
+        /// Mean over the window of the true velocity at each next decision minus the command,
+        /// horizontal (m/s).
         mean_offset_mps: [f64; 2],
         /// Largest such difference (m/s).
         max_offset_mps: f64,
         /// The scenario's `[plant]` settings that move a UAV off its command.
         plant: String,
     },
+    /// No decision of the UAV was recorded in the window: its payload was silent or dead, or
+    /// the recording has no decisions.
+    NoDecisions {
+        /// Window start (s).
+        from_s: f64,
+        /// Window end (s).
+        to_s: f64,
+    },
     /// Nothing recorded explains it.
     Unexplained,
 }
 
-/// Below this a UAV's motion follows its commands (m/s): the plant's own lag and the position
-/// filter leave some difference in any run.
+/// A mean offset of the motion from the commands below this (m/s) is the plant following
+/// them: its lag and the position filter leave some difference in any run.
 const OFF_COMMAND_MPS: f64 = 0.5;
 
 /// Diagnoses every obstacle violation of the `judgement` from the `timeline`.
@@ -125,6 +134,7 @@ pub fn diagnose(
             let w = Window {
                 timeline,
                 scenario,
+                required_m: judgement.required_obstacle_clearance_m,
                 encounter: e,
                 decisions: timeline.decisions_in(e.uav, e.t_start_s - window_s, e.t_end_s),
             };
@@ -138,7 +148,12 @@ pub fn diagnose(
             .into_iter()
             .flatten()
             .collect();
-            if found.is_empty() {
+            if w.decisions.is_empty() {
+                found.push(ObstacleEvidence::NoDecisions {
+                    from_s: e.t_start_s - window_s,
+                    to_s: e.t_end_s,
+                });
+            } else if found.is_empty() {
                 found.push(ObstacleEvidence::Unexplained);
             }
             ObstacleViolation {
@@ -160,6 +175,8 @@ pub fn diagnose(
 struct Window<'a> {
     timeline: &'a Timeline,
     scenario: &'a scenario::Scenario,
+    /// The clearance the judge requires (m).
+    required_m: f64,
     encounter: &'a judge::ObstacleEncounter,
     decisions: &'a [(f64, Decision)],
 }
@@ -215,7 +232,7 @@ impl Window<'_> {
         let first_s = self.decisions[k].0;
         let p = &self.scenario.params;
         let needed_m =
-            p.safe_distance_m + p.max_speed_mps * p.max_speed_mps / (2.0 * p.max_accel_mps2);
+            self.required_m + p.max_speed_mps * p.max_speed_mps / (2.0 * p.max_accel_mps2);
         let clearance_m = self.clearance_at(first_s)?;
         (clearance_m < needed_m).then_some(ObstacleEvidence::SeenLate {
             first_s,
@@ -262,7 +279,9 @@ impl Window<'_> {
                 first_s.get_or_insert(*ts);
                 let name = match (&d.mode, &d.fallback) {
                     (_, Some(f)) => fallback_name(f),
-                    (DecisionMode::NoAdmissibleVelocity, None) => "none",
+                    (DecisionMode::NoAdmissibleVelocity, None) => {
+                        "no admissible velocity, no fallback"
+                    }
                     _ => "no fallback",
                 };
                 *fallbacks.entry(name.into()).or_default() += 1;
@@ -276,11 +295,15 @@ impl Window<'_> {
         })
     }
 
+    /// Each command against the motion it was given for: the true velocity at the next
+    /// decision (the sample at its own instant precedes it). A manoeuvre's transient averages
+    /// out over the window; wind, gusts or a plant that cannot follow do not.
     fn off_command(&self) -> Option<ObstacleEvidence> {
         let ds = self.decisions;
         let (mut sum, mut n, mut max) = ([0.0, 0.0], 0.0, 0.0_f64);
-        for (ts, d) in ds {
-            let Some(s) = self.timeline.state_at(self.encounter.uav, *ts) else {
+        for pair in ds.windows(2) {
+            let ((_, d), (next_s, _)) = (&pair[0], &pair[1]);
+            let Some(s) = self.timeline.state_at(self.encounter.uav, *next_s) else {
                 continue;
             };
             let off = [s.velocity[0] - d.chosen.x, s.velocity[1] - d.chosen.y];
@@ -288,12 +311,15 @@ impl Window<'_> {
             n += 1.0;
             max = max.max(off[0].hypot(off[1]));
         }
-        (n > 0.0 && max > OFF_COMMAND_MPS).then(|| ObstacleEvidence::OffCommand {
-            from_s: ds[0].0,
-            to_s: ds[ds.len() - 1].0,
-            mean_offset_mps: [sum[0] / n, sum[1] / n],
-            max_offset_mps: max,
-            plant: plant_settings(&self.scenario.plant),
+        let mean = [sum[0] / n, sum[1] / n];
+        (n > 0.0 && mean[0].hypot(mean[1]) > OFF_COMMAND_MPS).then(|| {
+            ObstacleEvidence::OffCommand {
+                from_s: ds[0].0,
+                to_s: ds[ds.len() - 1].0,
+                mean_offset_mps: mean,
+                max_offset_mps: max,
+                plant: plant_settings(&self.scenario.plant),
+            }
         })
     }
 }
@@ -396,6 +422,10 @@ fn text(uav: u32, obstacle: usize, e: &ObstacleEvidence) -> String {
             "off its commands: in {from_s:.1}–{to_s:.1} s {uav} flew on average ({:.2}, {:.2}) m/s \
              off the velocity it commanded, up to {max_offset_mps:.2} m/s; [plant]: {plant}",
             mean_offset_mps[0], mean_offset_mps[1]
+        ),
+        ObstacleEvidence::NoDecisions { from_s, to_s } => format!(
+            "no decisions: none of {uav}'s decisions in {from_s:.1}–{to_s:.1} s is in the recording \
+             (its payload silent or dead, or a recording without decisions)"
         ),
         ObstacleEvidence::Unexplained => format!(
             "nothing in the recording explains it: {uav} had obstacle {obstacle} among its \

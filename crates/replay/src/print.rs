@@ -212,8 +212,10 @@ pub fn render(d: &Diagnosis) -> String {
     if let Some((a, b)) = d.pair_filter {
         let _ = writeln!(s, "(only pair {a}-{b})");
     }
-    if d.encounters.is_empty() {
+    if d.encounters.is_empty() && d.obstacle_violations.is_empty() {
         s += "no encounter to explain\n";
+    } else if d.encounters.is_empty() {
+        s += "no pair encounter to explain\n";
     }
     if d.violations == 0 && !d.encounters.is_empty() {
         let _ = writeln!(
