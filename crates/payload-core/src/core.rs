@@ -710,10 +710,10 @@ impl Payload {
     /// manoeuvre (the own UAV takes all of the avoidance), their radius widened by how far from
     /// the prediction they may have stopped.
     fn lost_hazards(&mut self, now_s: f64, radius_m: f64) -> Vec<avoid::Neighbour> {
-        let params = self.avoid_params();
+        // The failsafe's braking is the flight controller's, whatever the mission's own limit.
         let fleet = FleetModel::new(
             1.0 / self.rates().heartbeat_hz,
-            params.max_accel_mps2,
+            proto::uav_to_plant::OFFBOARD_LOSS.brake_mps2,
             self.config.ground_height_m,
         );
         self.lost

@@ -9,6 +9,8 @@ use proto::{Message, Verifier};
 
 use models::drop_reason;
 
+use crate::power_cuts::PowerCuts;
+
 /// What the air has done so far.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
 pub struct AirCounters {
@@ -27,6 +29,9 @@ pub struct AirCounters {
     pub rejected: u64,
     /// Reports sent to the recorder: one per copy decided.
     pub reports: u64,
+    /// Heartbeats of a payload after its scripted crash (sent before the supervisor's kill
+    /// landed): not forwarded, as a board without power sends nothing.
+    pub from_dead: u64,
 }
 
 /// The emulator's state: the link model and the copies in flight are the world's.
@@ -55,6 +60,7 @@ impl AirEmulator {
         bytes: Vec<u8>,
         src: SocketAddr,
         world: &mut world::World<Vec<u8>>,
+        cuts: &PowerCuts,
     ) -> Vec<AirReport> {
         let t = world.t_s();
         self.counters.received += 1;
@@ -70,6 +76,10 @@ impl AirEmulator {
                 return Vec::new();
             }
         };
+        if cuts.dead(header.sender, t) {
+            self.counters.from_dead += 1;
+            return Vec::new();
+        }
         self.addresses.insert(header.sender, src);
         let mut reports = Vec::new();
         let known = |to: u32| self.addresses.contains_key(&to);
@@ -102,9 +112,18 @@ impl AirEmulator {
         reports
     }
 
-    /// Sends every copy due at the world's current instant.
-    pub fn deliver_due(&mut self, world: &mut world::World<Vec<u8>>, socket: &UdpSocket) {
+    /// Sends every copy due at the world's current instant (none to a dead payload).
+    pub fn deliver_due(
+        &mut self,
+        world: &mut world::World<Vec<u8>>,
+        socket: &UdpSocket,
+        cuts: &PowerCuts,
+    ) {
+        let t = world.t_s();
         for (to, bytes) in world.take_due() {
+            if cuts.dead(to, t) {
+                continue;
+            }
             // A copy for an unknown address was already reported dropped.
             if let Some(addr) = self.addresses.get(&to) {
                 self.counters.delivered += 1;
@@ -151,26 +170,76 @@ mod tests {
         )
         .unwrap();
         let mut air = AirEmulator::new(Some(key.clone()));
+        let none = PowerCuts::default();
         let src: SocketAddr = "127.0.0.1:4000".parse().unwrap();
         let now = net::wall_us();
         // UAV 2 speaks first, so the air knows where to send copies for it.
         let two = Signer::new(2, Some(key.clone()))
             .seal(now, &heartbeat(2))
             .unwrap();
-        air.receive(two, "127.0.0.1:4002".parse().unwrap(), &mut world);
+        air.receive(two, "127.0.0.1:4002".parse().unwrap(), &mut world, &none);
         let forged = Signer::new(1, Some(Key::from_bytes([4; 32])))
             .seal(now, &heartbeat(1))
             .unwrap();
-        assert!(air.receive(forged, src, &mut world).is_empty());
-        assert!(air.receive(b"garbage".to_vec(), src, &mut world).is_empty());
+        assert!(air.receive(forged, src, &mut world, &none).is_empty());
+        assert!(
+            air.receive(b"garbage".to_vec(), src, &mut world, &none)
+                .is_empty()
+        );
         assert_eq!(air.counters.rejected, 2);
         assert!(
             world.take_due().is_empty(),
             "a forged heartbeat was forwarded"
         );
         let real = Signer::new(1, Some(key)).seal(now, &heartbeat(1)).unwrap();
-        let reports = air.receive(real.clone(), src, &mut world);
+        let reports = air.receive(real.clone(), src, &mut world, &none);
         assert_eq!(reports.len(), 1);
         assert_eq!(world.take_due(), vec![(2, real)]);
+    }
+
+    #[test]
+    fn a_dead_payload_neither_sends_nor_receives_heartbeats() {
+        let mut world: world::World<Vec<u8>> = world::World::new(
+            world::PlantConfig::default(),
+            world::AirConfig::default(),
+            &[(1, [0.0, 0.0]), (2, [50.0, 0.0])],
+        )
+        .unwrap();
+        let key = Key::from_bytes([3; 32]);
+        let mut air = AirEmulator::new(Some(key.clone()));
+        let alive = PowerCuts::default();
+        let two_dead = PowerCuts::new(std::collections::BTreeMap::from([(2, 0.0)]));
+        let now = net::wall_us();
+        let mut signers: std::collections::BTreeMap<u32, Signer> = [1, 2]
+            .into_iter()
+            .map(|id| (id, Signer::new(id, Some(key.clone()))))
+            .collect();
+        let mut from = |id: u32| {
+            signers
+                .get_mut(&id)
+                .unwrap()
+                .seal(now, &heartbeat(id))
+                .unwrap()
+        };
+        // Both speak while alive (1 twice, so the air knows 2's address for 1's copy).
+        for id in [1, 2, 1] {
+            let src = format!("127.0.0.1:400{id}").parse().unwrap();
+            air.receive(from(id), src, &mut world, &alive);
+        }
+        assert!(
+            air.receive(
+                from(2),
+                "127.0.0.1:4002".parse().unwrap(),
+                &mut world,
+                &two_dead
+            )
+            .is_empty(),
+            "a dead payload's heartbeat was routed"
+        );
+        assert_eq!(air.counters.from_dead, 1);
+        let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
+        // Due now: 1's copy for 2 and 2's copy for 1 (sent while alive).
+        air.deliver_due(&mut world, &socket, &two_dead);
+        assert_eq!(air.counters.delivered, 1, "only UAV 1 gets its copy");
     }
 }

@@ -4,6 +4,7 @@
 
 mod air;
 mod pacing;
+mod power_cuts;
 mod recorder_pacing;
 
 use std::collections::BTreeMap;
@@ -16,6 +17,7 @@ use link::PlantEndpoint;
 use proto::{Message, Signer};
 
 use pacing::Pacer;
+use power_cuts::PowerCuts;
 use recorder_pacing::RecorderPacer;
 
 pub use air::{AirCounters, AirEmulator};
@@ -44,6 +46,9 @@ pub struct PlantCounters {
     pub offboard_landings: u64,
     /// Commands that reached the plant after the step they were meant for (a late payload).
     pub late_commands: u64,
+    /// Commands of a payload after its scripted crash (sent before the supervisor's kill
+    /// landed): dropped, as a board without power sends nothing.
+    pub commands_after_crash: u64,
     /// Datagrams dropped at the air socket because the plant's queue was full (a flood).
     pub air_queue_dropped: u64,
     /// How long the plant waited for late payloads (see [`pacing`]).
@@ -64,6 +69,7 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
     let ns = link::Namespace::new(&args.namespace).context("--namespace")?;
     let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
     let mut world = models::world(&scenario, seed)?;
+    let cuts = PowerCuts::new(models::payload_crashes(&scenario));
     let mut endpoints: BTreeMap<u32, Box<dyn PlantEndpoint>> = BTreeMap::new();
     let bridge = match args.bridge {
         Some(addr) => Some(link::udp::UdpBridge::bind(addr, key.clone())?),
@@ -112,7 +118,14 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
     // One sampling instant after another, in the order of `world::World`: the states of t go
     // out; while the plant waits for its next step the payloads answer (commands decided on t,
     // heartbeats sent at t); then the step, and the copies due at the new instant.
-    publish_states(&world, &mut endpoints, &mut tap, &mut counters, &mut seqs);
+    publish_states(
+        &world,
+        &mut endpoints,
+        &mut tap,
+        &mut counters,
+        &mut seqs,
+        &cuts,
+    );
     while !stop.load(Ordering::Relaxed) && world.t_s() < scenario.duration_s {
         let deadline = schedule_origin + wall_period * (world.step_index() as u32 + 1);
         let now = Instant::now();
@@ -128,6 +141,7 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
             &mut counters,
             &mut last_command_s,
             &mut pacer,
+            &cuts,
         );
         schedule_origin += wait_for_late_payloads(
             &mut pacer,
@@ -136,19 +150,27 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
             &mut tap,
             &mut counters,
             &mut last_command_s,
+            &cuts,
         );
         if let Some(link) = &tap.link {
             schedule_origin += recorder_pacer.wait(|| link.backlog());
         }
         while let Ok((bytes, src)) = air_inbox.try_recv() {
-            for r in air.receive(bytes, src, &mut world) {
+            for r in air.receive(bytes, src, &mut world, &cuts) {
                 tap.send(&Message::Air(r), None);
             }
         }
         world.step();
         counters.steps += 1;
-        air.deliver_due(&mut world, &air_socket);
-        publish_states(&world, &mut endpoints, &mut tap, &mut counters, &mut seqs);
+        air.deliver_due(&mut world, &air_socket, &cuts);
+        publish_states(
+            &world,
+            &mut endpoints,
+            &mut tap,
+            &mut counters,
+            &mut seqs,
+            &cuts,
+        );
         recorder_pacer.stepped(tap.sent);
     }
     // The payloads stop first: what they sent last is still recorded.
@@ -159,6 +181,7 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
         &mut counters,
         &mut last_command_s,
         &mut pacer,
+        &cuts,
     );
     counters.late_commands = world.late_commands();
     counters.tapped = tap.sent;
@@ -185,16 +208,20 @@ fn publish_states(
     tap: &mut Tap,
     counters: &mut PlantCounters,
     seqs: &mut BTreeMap<u32, u64>,
+    cuts: &PowerCuts,
 ) {
     for (&id, endpoint) in endpoints.iter_mut() {
         let (Some(sample), Some(truth)) = (world.state_sample(id), world.truth_sample(id)) else {
             continue;
         };
-        let seq = seqs.entry(id).or_insert(0);
-        *seq += 1;
-        match endpoint.publish_state(&link::StateSample::from_wire(*seq, &sample)) {
-            Ok(()) => counters.states_published += 1,
-            Err(e) => tracing::warn!(id, error = %e, "state link"),
+        // A dead payload's board has no power to take them in; the recorder still does.
+        if !cuts.dead(id, world.t_s()) {
+            let seq = seqs.entry(id).or_insert(0);
+            *seq += 1;
+            match endpoint.publish_state(&link::StateSample::from_wire(*seq, &sample)) {
+                Ok(()) => counters.states_published += 1,
+                Err(e) => tracing::warn!(id, error = %e, "state link"),
+            }
         }
         tap.send(&Message::State(sample), Some(id));
         tap.send(&Message::Truth(truth), Some(id));
@@ -208,7 +235,9 @@ pub const COMMAND_LOSS_WALL: Duration = Duration::from_millis(500);
 
 /// Hands the payloads' new commands to the world (they fly from the next step). A UAV whose
 /// payload fell silent gets the flight controller's offboard-loss failsafe instead
-/// ([`proto::uav_to_plant::OFFBOARD_LOSS`]): hold, then land.
+/// ([`proto::uav_to_plant::OFFBOARD_LOSS`]): hold, then land. A payload dead by a scripted
+/// crash (see [`power_cuts`]) commands nothing from its crash on, and its failsafe follows sim
+/// time alone.
 fn drain_commands(
     endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
     world: &mut world::World<Vec<u8>>,
@@ -216,16 +245,22 @@ fn drain_commands(
     counters: &mut PlantCounters,
     last_command_s: &mut BTreeMap<u32, (f64, Instant)>,
     pacer: &mut Pacer,
+    cuts: &PowerCuts,
 ) {
     let t = world.t_s();
     for (&id, endpoint) in endpoints.iter_mut() {
+        let dead = cuts.dead(id, t);
+        if dead {
+            pacer.forget(id);
+        }
         if let Some((last, at)) = last_command_s.get(&id).copied()
-            && at.elapsed() > COMMAND_LOSS_WALL
+            && (dead || at.elapsed() > COMMAND_LOSS_WALL)
         {
             apply_offboard_loss(world, counters, id, t - last);
         }
         loop {
             match endpoint.try_recv_command() {
+                Ok(Some(c)) if cuts.dead(id, c.t_s) => counters.commands_after_crash += 1,
                 Ok(Some(c)) => {
                     counters.commands_received += 1;
                     last_command_s.insert(id, (t, Instant::now()));
@@ -276,6 +311,7 @@ fn wait_for_late_payloads(
     tap: &mut Tap,
     counters: &mut PlantCounters,
     last_command_s: &mut BTreeMap<u32, (f64, Instant)>,
+    cuts: &PowerCuts,
 ) -> Duration {
     let t = world.t_s();
     if pacer.behind(t).is_empty() {
@@ -284,7 +320,7 @@ fn wait_for_late_payloads(
     let started = Instant::now();
     let late = loop {
         thread::sleep(pacing::POLL);
-        drain_commands(endpoints, world, tap, counters, last_command_s, pacer);
+        drain_commands(endpoints, world, tap, counters, last_command_s, pacer, cuts);
         let behind = pacer.behind(t);
         if behind.is_empty() || started.elapsed() >= pacing::PATIENCE {
             break behind;

@@ -81,6 +81,11 @@ impl Pacer {
             .collect()
     }
 
+    /// UAV `id`'s payload is known dead (a scripted crash): never waited for again.
+    pub fn forget(&mut self, id: u32) {
+        self.paced.remove(&id);
+    }
+
     /// The plant waited `waited` before a step; `late` did not answer in time.
     pub fn waited(&mut self, waited: Duration, late: &[u32]) {
         if waited.is_zero() {

@@ -57,6 +57,25 @@ pub struct World<B> {
     copies: DelayQueue<(u32, B)>,
     pending: BTreeMap<u32, [f64; 3]>,
     late_commands: u64,
+    /// UAVs whose flight controller's failsafe flies them, until their payload commands again.
+    failsafe: BTreeMap<u32, Engaged>,
+}
+
+/// A failsafe in progress: its stage, and the command the braking started from.
+#[derive(Clone, Copy, Debug)]
+struct Engaged {
+    stage: Failsafe,
+    from: [f64; 3],
+}
+
+/// `v` slowed by `by_mps` towards a standstill, along its own direction.
+fn braked(v: [f64; 3], by_mps: f64) -> [f64; 3] {
+    let speed = v.iter().map(|c| c * c).sum::<f64>().sqrt();
+    if speed <= by_mps {
+        return [0.0; 3];
+    }
+    let k = 1.0 - by_mps / speed;
+    v.map(|c| c * k)
 }
 
 impl<B: Clone> World<B> {
@@ -73,6 +92,7 @@ impl<B: Clone> World<B> {
             copies: DelayQueue::new(),
             pending: BTreeMap::new(),
             late_commands: 0,
+            failsafe: BTreeMap::new(),
         };
         for &(id, [x, y]) in uavs {
             world.plant.add_uav(id, [x, y, 0.0])?;
@@ -154,29 +174,43 @@ impl<B: Clone> World<B> {
             self.late_commands += 1;
         }
         self.pending.insert(id, velocity);
+        self.failsafe.remove(&id);
         Ok(())
     }
 
     /// The flight controller's offboard-loss failsafe ([`OFFBOARD_LOSS`]) for UAV `id`, whose
-    /// payload's last command is `silent_s` old: from `after_s` a hold, from `after_s + hold_s`
-    /// a descent to the ground, pending commands forgotten. Each stage is set once, when it
-    /// starts (the stage is returned then); a new command of the payload takes over again.
+    /// payload's last command is `silent_s` old: from `after_s` it brakes at `brake_mps2` from
+    /// the command it had to a hold, from `after_s + hold_s` it descends to the ground, pending
+    /// commands forgotten. The stage is returned once, when it starts; a new command of the
+    /// payload takes over again. The setpoint is a function of `silent_s` alone, so calling
+    /// this more than once per step changes nothing.
     pub fn offboard_loss(&mut self, id: u32, silent_s: f64) -> Option<Failsafe> {
         let loss = OFFBOARD_LOSS;
+        // NaN (no command yet measured) engages nothing.
+        if silent_s.is_nan() || silent_s <= loss.after_s {
+            return None;
+        }
+        let engaged = self.failsafe.get(&id).copied();
+        let from = match engaged {
+            Some(e) => e.from,
+            None => self.pending.get(&id).copied().or(self.plant.command(id))?,
+        };
         let (stage, setpoint) = if silent_s > loss.after_s + loss.hold_s {
             (Failsafe::Land, [0.0, 0.0, -loss.descent_mps])
-        } else if silent_s > loss.after_s {
-            (Failsafe::Hold, [0.0; 3])
         } else {
-            return None;
+            let braked_mps = loss.brake_mps2 * (silent_s - loss.after_s);
+            (Failsafe::Hold, braked(from, braked_mps))
         };
-        let in_effect = self.pending.get(&id).copied().or(self.plant.command(id))?;
-        if in_effect == setpoint {
+        // A UAV already hovering (or descending) as the failsafe would have it: nothing to do.
+        if engaged.is_none() && from == setpoint {
             return None;
         }
         self.pending.remove(&id);
-        self.plant.set_command(id, setpoint).ok()?;
-        Some(stage)
+        if self.plant.command(id) != Some(setpoint) {
+            self.plant.set_command(id, setpoint).ok()?;
+        }
+        self.failsafe.insert(id, Engaged { stage, from });
+        (engaged.map(|e| e.stage) != Some(stage)).then_some(stage)
     }
 
     /// Commands that missed the step they were meant for.
@@ -282,9 +316,36 @@ mod tests {
             "not silent long enough"
         );
         assert_eq!(w.command(1), Some([5.0, 0.0, 2.0]));
+        let speed = |w: &World<u8>| {
+            w.command(1)
+                .unwrap()
+                .iter()
+                .map(|c| c * c)
+                .sum::<f64>()
+                .sqrt()
+        };
+        let from = 29.0_f64.sqrt();
         assert_eq!(w.offboard_loss(1, loss.after_s + 0.1), Some(Failsafe::Hold));
-        assert_eq!(w.command(1), Some([0.0; 3]));
-        assert_eq!(w.offboard_loss(1, loss.after_s + 0.2), None, "set once");
+        assert!(
+            (speed(&w) - (from - 0.1 * loss.brake_mps2)).abs() < 1e-9,
+            "braking"
+        );
+        let [x, _, z] = w.command(1).unwrap();
+        assert!((z / x - 0.4).abs() < 1e-12, "along the command it had");
+        assert_eq!(
+            w.offboard_loss(1, loss.after_s + 0.2),
+            None,
+            "the stage is told once"
+        );
+        assert!((speed(&w) - (from - 0.2 * loss.brake_mps2)).abs() < 1e-9);
+        assert_eq!(w.offboard_loss(1, loss.after_s + 0.2), None);
+        assert!(
+            (speed(&w) - (from - 0.2 * loss.brake_mps2)).abs() < 1e-9,
+            "idempotent"
+        );
+        let stopped = loss.after_s + from / loss.brake_mps2 + 0.01;
+        assert_eq!(w.offboard_loss(1, stopped), None);
+        assert_eq!(w.command(1), Some([0.0; 3]), "held");
         let landing = loss.after_s + loss.hold_s + 0.1;
         assert_eq!(w.offboard_loss(1, landing), Some(Failsafe::Land));
         assert_eq!(w.command(1), Some([0.0, 0.0, -loss.descent_mps]));
