@@ -1,4 +1,5 @@
-//! Entry point of the `gcs` binary: exit 0 when every UAV landed, 1 otherwise.
+//! Entry point of the `gcs` binary: exit 0 when every UAV landed, 1
+//! ([`launch::GCS_FINISHED_NOT_ALL_LANDED`]) when its timeline ended otherwise, 2 on an error.
 
 use std::process::ExitCode;
 
@@ -29,7 +30,7 @@ pub fn main() -> ExitCode {
         .init();
     match start(args) {
         Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::FAILURE,
+        Ok(false) => ExitCode::from(launch::GCS_FINISHED_NOT_ALL_LANDED as u8),
         Err(e) => {
             eprintln!("gcs: error: {e:#}");
             ExitCode::from(2)

@@ -83,6 +83,15 @@ fn two_dead_payloads_are_landed_by_the_failsafe_and_the_others_keep_clear() {
         died(SCRIPTED)
     );
     assert!(died(KILLED)["expected_by"].is_null(), "{}", died(KILLED));
+    // The GCS ends with "not every UAV landed" (the dead never report Landed): finished, not
+    // crashed, so it is not restarted to fly the mission again (it was, three times, before).
+    let gcs_failures: Vec<_> = s["events"]
+        .as_array()
+        .expect("events")
+        .iter()
+        .filter(|e| e["kind"] == "process_failed")
+        .collect();
+    assert!(gcs_failures.is_empty(), "{gcs_failures:#?}");
     // The failsafe landed both where they were (the plant's truth ends on the ground).
     let messages = common::recording(&out);
     for id in [KILLED, SCRIPTED] {
@@ -98,5 +107,13 @@ fn two_dead_payloads_are_landed_by_the_failsafe_and_the_others_keep_clear() {
             truth.position[2]
         );
     }
+    let launches = messages
+        .iter()
+        .filter(|m| m.topic == record::topics::GCS_COMMAND)
+        .filter_map(|m| m.json::<proto::gcs_to_uav::GcsCommand>().ok())
+        .filter(|c| c.command == proto::gcs_to_uav::Command::Launch)
+        .map(|c| c.command_seq)
+        .collect::<std::collections::BTreeSet<u32>>();
+    assert_eq!(launches.len(), 1, "launch commands with seqs {launches:?}");
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -3,6 +3,11 @@
 use std::net::SocketAddr;
 use std::path::PathBuf;
 
+/// The `gcs` exit code when its timeline ended (done, out of time, or stopped) without every
+/// UAV landed: a finished GCS, unlike a crash, is not restarted. 0 is every UAV landed; 2 an
+/// error before or while running.
+pub const GCS_FINISHED_NOT_ALL_LANDED: i32 = 1;
+
 /// Options of the `gcs` binary.
 #[derive(Clone, Debug, PartialEq, clap::Args, serde::Serialize)]
 pub struct GcsArgs {

@@ -12,7 +12,7 @@ pub mod record;
 mod start;
 
 pub use argv::to_argv;
-pub use gcs::GcsArgs;
+pub use gcs::{GCS_FINISHED_NOT_ALL_LANDED, GcsArgs};
 pub use payload::FlyArgs;
 pub use plant::PlantArgs;
 pub use record::RecordArgs;

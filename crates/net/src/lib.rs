@@ -17,7 +17,7 @@ mod udp;
 
 pub use crate::clock::{SPEED_RANGE, SimClock, check_speed, wall_us};
 pub use crate::keyfile::{KeyFileError, generate_key, read_key, write_key};
-pub use crate::layout::RunLayout;
+pub use crate::layout::{RUN_PORTS, RunLayout, ephemeral_ports, free_run_base, run_ports_free};
 pub use crate::recorder_link::{
     CLOSE_WITHIN, ConnReport, EndClaims, LinkCounters, LinkEvent, MAX_CONNECTIONS, QUEUE_FRAMES,
     RecorderLink, Taken, spawn_link_listener,

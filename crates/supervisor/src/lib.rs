@@ -185,12 +185,19 @@ pub fn run(args: RunArgs) -> Result<verdict::summary::Summary> {
             let Some(status) = p.poll() else { continue };
             match p.role {
                 Role::Gcs => {
-                    // Without a recovery in the scenario nobody lands, so the GCS's "not
-                    // every UAV landed" (exit 1) is expected: the verdict then rests on the
-                    // mission cycles in the recording. Any other failure still fails the run.
-                    let gcs_ok = status.success()
-                        || (!gcs_core::recovers(&scenario) && status.code() == Some(1));
-                    if gcs_ok {
+                    // Exit 1 is a GCS that finished its timeline without every UAV landed
+                    // (none land without a recovery; a dead payload's UAV never reports
+                    // Landed): its work is done and the judge's completion check on the
+                    // recording says what that means. A restarted GCS would fly a finished
+                    // mission again. Only a crash (a signal, exit 2) is restarted.
+                    if status.success()
+                        || status.code() == Some(launch::GCS_FINISHED_NOT_ALL_LANDED)
+                    {
+                        if !status.success() {
+                            let lost =
+                                format!("the GCS finished with {status}: not every UAV landed");
+                            notes.push(format!("{lost} (the judge's completion check applies)"));
+                        }
                         gcs_done = true;
                         continue;
                     }
@@ -412,19 +419,14 @@ fn fresh_key(out: &Path) -> Result<PathBuf> {
 /// A base port whose five ports are free now, picked at random so parallel runs differ.
 fn free_base_port(interface: std::net::Ipv4Addr) -> Result<u16> {
     let mut seed = std::process::id() as u64 ^ net::wall_us();
-    for _ in 0..64 {
+    // 20000 up to the ephemeral ports: the tests take theirs below 20000.
+    net::free_run_base(interface, 20_000, 60_000, 64, || {
         seed = seed
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
-        let base = 20_000 + ((seed >> 33) % 8_000) as u16 * 5;
-        let free = (0..5).all(|i| std::net::UdpSocket::bind((interface, base + i)).is_ok())
-            // The recorder's links: TCP on the recorder's port.
-            && std::net::TcpListener::bind(net::RunLayout::on(interface, base).recorder).is_ok();
-        if free {
-            return Ok(base);
-        }
-    }
-    bail!("no free range of five UDP ports found on {interface}")
+        seed >> 33
+    })
+    .with_context(|| format!("no free range of five UDP ports found on {interface}"))
 }
 
 /// How often `hil run` restarts a GCS that died before the run gives up.

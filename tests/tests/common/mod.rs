@@ -78,18 +78,15 @@ pub fn free_base_port() -> u16 {
     let mut seed = net::wall_us()
         ^ (u64::from(std::process::id()) << 20)
         ^ N.fetch_add(1, Ordering::Relaxed) << 40;
-    for _ in 0..200 {
+    // 10000..20000: below both hil run's own default range (20000 up) and the ephemeral ports,
+    // which any process's socket may take between this check and the run's bind.
+    net::free_run_base(std::net::Ipv4Addr::LOCALHOST, 10_000, 20_000, 200, || {
         seed = seed
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
-        // 30000..=59995: away from hil run's own default range (20000..60000 is shared, the
-        // bind check below is what keeps two runs apart).
-        let base = 30_000 + ((seed >> 33) % 6_000) as u16 * 5;
-        if (0..5).all(|i| UdpSocket::bind(("127.0.0.1", base + i)).is_ok()) {
-            return base;
-        }
-    }
-    panic!("no free range of five UDP ports on 127.0.0.1");
+        seed >> 33
+    })
+    .expect("no free range of five UDP ports on 127.0.0.1")
 }
 
 /// Children that are killed when the guard is dropped (also when the test panics): SIGTERM
