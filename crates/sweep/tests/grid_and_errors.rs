@@ -157,6 +157,26 @@ fn a_grid_adds_its_faults_to_the_base_and_varies_their_fields() {
     for k in 0..b.runs() {
         b.run(k).unwrap();
     }
+    // Two faults, each with its own crash time: every pair of times, both crashes in each run.
+    let b = campaign::builtin("two-payload-crashes").unwrap();
+    assert_eq!(b.runs(), 15 * 15);
+    let mut pairs = std::collections::BTreeSet::new();
+    for k in 0..b.runs() {
+        let (s, _) = b.run(k).unwrap();
+        let crash_of = |victim: u32| {
+            s.faults
+                .iter()
+                .find_map(|f| match f {
+                    scenario::Fault::PayloadCrash { uav, at_s } if *uav == victim => {
+                        Some((at_s * 2.0) as i64)
+                    }
+                    _ => None,
+                })
+                .unwrap_or_else(|| panic!("run {k}: no crash of {victim}"))
+        };
+        pairs.insert((crash_of(103), crash_of(107)));
+    }
+    assert_eq!(pairs.len(), 15 * 15);
 }
 
 #[test]

@@ -18,9 +18,18 @@ const BUILTINS: &[(&str, &str)] = &[
         "payload-crashes",
         include_str!("../../campaigns/payload-crashes.toml"),
     ),
+    (
+        "two-payload-crashes",
+        include_str!("../../campaigns/two-payload-crashes.toml"),
+    ),
 ];
 
-const NAMES: &[&str] = &["random-encounters", "crossing-grid", "payload-crashes"];
+const NAMES: &[&str] = &[
+    "random-encounters",
+    "crossing-grid",
+    "payload-crashes",
+    "two-payload-crashes",
+];
 
 /// Names of the built-in campaigns.
 pub fn builtin_names() -> &'static [&'static str] {
