@@ -1,6 +1,6 @@
 //! The per-UAV mission parameters the GCS sends, built from a scenario.
 
-use proto::gcs_to_uav::{AvoidanceParams, MissionParams, Obstacle, RouteMode};
+use proto::gcs_to_uav::{AvoidanceParams, MissionParams, RouteMode};
 use scenario::Scenario;
 
 use crate::timeline::TimelineConfig;
@@ -9,7 +9,8 @@ use crate::timeline::TimelineConfig;
 pub fn missions(scenario: &Scenario, mission_id: u32) -> Vec<MissionParams> {
     let p = &scenario.params;
     let avoidance = avoidance_to_wire(p);
-    let obstacles: Vec<Obstacle> = scenario.obstacles.iter().map(obstacle_to_wire).collect();
+    // The scenario's obstacle is the wire's type: sent as it is.
+    let obstacles = scenario.obstacles.clone();
     scenario
         .uavs
         .iter()
@@ -61,20 +62,6 @@ fn variant_to_wire(v: &scenario::Variant) -> u8 {
     }
 }
 
-/// A scenario obstacle as the wire carries it (the payload's `obstacle_from_wire` takes it on
-/// to the avoidance).
-fn obstacle_to_wire(o: &scenario::Obstacle) -> Obstacle {
-    match o {
-        scenario::Obstacle::Circle { center, radius_m } => Obstacle::Circle {
-            center: *center,
-            radius_m: *radius_m,
-        },
-        scenario::Obstacle::Polygon { vertices } => Obstacle::Polygon {
-            vertices: vertices.clone(),
-        },
-    }
-}
-
 /// The GCS timeline of a scenario.
 pub fn timeline_config(scenario: &Scenario) -> TimelineConfig {
     let g = &scenario.gcs;
@@ -110,30 +97,6 @@ pub fn recovers(scenario: &Scenario) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn obstacles_keep_every_field() {
-        let circle = scenario::Obstacle::Circle {
-            center: [12.5, -7.25],
-            radius_m: 31.0,
-        };
-        assert_eq!(
-            obstacle_to_wire(&circle),
-            Obstacle::Circle {
-                center: [12.5, -7.25],
-                radius_m: 31.0,
-            }
-        );
-        let polygon = scenario::Obstacle::Polygon {
-            vertices: vec![[1.0, 2.0], [30.0, 4.0], [5.0, 60.0], [-7.0, 8.5]],
-        };
-        assert_eq!(
-            obstacle_to_wire(&polygon),
-            Obstacle::Polygon {
-                vertices: vec![[1.0, 2.0], [30.0, 4.0], [5.0, 60.0], [-7.0, 8.5]],
-            }
-        );
-    }
 
     #[test]
     fn avoidance_keeps_every_field() {

@@ -6,7 +6,7 @@ use crate::render::{
     FONT, Figure, colour, draw_err, padded, render, ring, short, split_at_reversals, star,
     tick_formatter, titled,
 };
-use crate::{FlightPlot, MIN_EXTENT_M, Obstacle2d, ObstacleViolationMark, PlotError, Rendered};
+use crate::{FlightPlot, MIN_EXTENT_M, Obstacle, ObstacleViolationMark, PlotError, Rendered};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
@@ -101,7 +101,7 @@ impl<'a> Flight<'a> {
                     .obstacles
                     .iter()
                     .filter_map(|o| match o {
-                        Obstacle2d::Circle { center, radius_m } if usable(*radius_m) => {
+                        Obstacle::Circle { center, radius_m } if usable(*radius_m) => {
                             Some(circle(*center, radius_m.max(0.0) + c))
                         }
                         _ => None,
@@ -179,10 +179,10 @@ fn circle(center: [f64; 2], radius_m: f64) -> Outline {
     }
 }
 
-fn obstacle_outline(o: &Obstacle2d) -> Outline {
+fn obstacle_outline(o: &Obstacle) -> Outline {
     match o {
-        Obstacle2d::Circle { center, radius_m } => circle(*center, *radius_m),
-        Obstacle2d::Polygon { vertices } => vertices
+        Obstacle::Circle { center, radius_m } => circle(*center, *radius_m),
+        Obstacle::Polygon { vertices } => vertices
             .iter()
             .filter(|p| finite(p))
             .map(|p| (p[0], p[1]))

@@ -16,7 +16,7 @@
 //! needed. Non-finite points are skipped; nothing here panics on bad input.
 //!
 //! ```no_run
-//! use plots::{FlightPlot, Obstacle2d, ObstacleViolationMark, Track, flight_paths};
+//! use plots::{FlightPlot, Obstacle, ObstacleViolationMark, Track, flight_paths};
 //! use std::path::Path;
 //!
 //! let tracks = [Track {
@@ -25,7 +25,7 @@
 //!     launch: [-260.0, 0.0],
 //!     waypoints: vec![[-200.0, 0.0], [200.0, 0.0]],
 //! }];
-//! let obstacles = [Obstacle2d::Circle { center: [0.0, 30.0], radius_m: 20.0 }];
+//! let obstacles = [Obstacle::Circle { center: [0.0, 30.0], radius_m: 20.0 }];
 //! // UAV 113 passes 10 m from the circle where 15 m are required.
 //! let violations = [ObstacleViolationMark {
 //!     id: 113,
@@ -83,22 +83,9 @@ pub struct Track {
     pub waypoints: Vec<[f64; 2]>,
 }
 
-/// A static obstacle in the horizontal plane (ENU metres).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Obstacle2d {
-    /// A circle.
-    Circle {
-        /// Centre `[x, y]`.
-        center: [f64; 2],
-        /// Radius in metres.
-        radius_m: f64,
-    },
-    /// A polygon (convex or not), vertices in order.
-    Polygon {
-        /// Vertices `[x, y]`.
-        vertices: Vec<[f64; 2]>,
-    },
-}
+/// A static obstacle in the horizontal plane (ENU metres): the scenario's and the wire's type,
+/// drawn as it is.
+pub use proto::gcs_to_uav::Obstacle;
 
 /// The horizontal distance of one pair of UAVs over time.
 #[derive(Debug, Clone, PartialEq)]
@@ -130,7 +117,7 @@ pub struct FlightPlot<'a> {
     /// One track per UAV (any number, one included).
     pub tracks: &'a [Track],
     /// Static obstacles, filled light grey.
-    pub obstacles: &'a [Obstacle2d],
+    pub obstacles: &'a [Obstacle],
     /// Obstacle violations, marked in red and labelled "<id>: <clearance> m" (one mark per
     /// violation is meant, e.g. at its closest approach; marks at non-finite points are skipped).
     pub obstacle_violations: &'a [ObstacleViolationMark],

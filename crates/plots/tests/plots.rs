@@ -4,8 +4,7 @@ mod common;
 mod support;
 
 use plots::{
-    FlightPlot, Obstacle2d, ObstacleViolationMark, PlotError, SeparationPlot, SeparationSeries,
-    Track,
+    FlightPlot, Obstacle, ObstacleViolationMark, PlotError, SeparationPlot, SeparationSeries, Track,
 };
 use support::{Image, TempDir, check_svg, has_text, has_text_starting, has_y_tick, y_tick_span};
 
@@ -197,7 +196,7 @@ fn empty_input_is_an_error_not_a_panic() {
         launch: [f64::INFINITY, 0.0],
         waypoints: vec![],
     }];
-    let bad_obstacle = [Obstacle2d::Circle {
+    let bad_obstacle = [Obstacle::Circle {
         center: [0.0, 0.0],
         radius_m: f64::NAN,
     }];
@@ -295,10 +294,10 @@ fn non_finite_points_are_skipped() {
         },
     ];
     let obstacles = [
-        Obstacle2d::Polygon {
+        Obstacle::Polygon {
             vertices: vec![[0.0, 0.0], [f64::NAN, 1.0]],
         },
-        Obstacle2d::Circle {
+        Obstacle::Circle {
             center: [f64::NAN, 0.0],
             radius_m: 3.0,
         },
@@ -736,19 +735,19 @@ fn bad_violation_inputs_do_not_panic() {
     ];
     let tracks = one_track(vec![[0.0, 0.0], [50.0, 10.0]], [0.0, 0.0], vec![]);
     let obstacles = [
-        Obstacle2d::Circle {
+        Obstacle::Circle {
             center: [25.0, 30.0],
             radius_m: 5.0,
         },
-        Obstacle2d::Circle {
+        Obstacle::Circle {
             center: [9.0e8, 0.0],
             radius_m: 9.0e8,
         },
-        Obstacle2d::Circle {
+        Obstacle::Circle {
             center: [0.0, 0.0],
             radius_m: nan,
         },
-        Obstacle2d::Polygon {
+        Obstacle::Polygon {
             vertices: vec![[0.0, 40.0], [10.0, 40.0], [5.0, 50.0]],
         },
     ];

@@ -70,7 +70,11 @@ pub enum RouteMode {
     Patrol,
 }
 
-/// A static obstacle in the horizontal plane (ENU metres).
+/// A static obstacle in the horizontal plane (ENU metres), extending over all altitudes. The
+/// one definition: the scenario's model, the mission on the wire, the plots and the Foxglove
+/// scene all use it; the avoidance preprocesses it once into its own geometry
+/// (`payload_core::obstacle_from_wire`). A scenario file's obstacle is validated on loading
+/// (radius > 0, a simple polygon); one off the wire is checked by [`crate::validate`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Obstacle {

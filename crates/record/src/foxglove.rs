@@ -33,22 +33,9 @@ const SAFE_DISC_THICKNESS_M: f64 = 0.5;
 /// Diameter of the sphere marking a UAV, metres.
 const UAV_MARKER_M: f64 = 2.0;
 
-/// A static obstacle in the horizontal plane (ENU metres).
-#[derive(Debug, Clone, PartialEq)]
-pub enum ObstacleShape2d {
-    /// A circle: drawn as a vertical cylinder of [`OBSTACLE_HEIGHT_M`].
-    Circle {
-        /// Centre `[x, y]`.
-        center: [f64; 2],
-        /// Radius, metres.
-        radius_m: f64,
-    },
-    /// A polygon: drawn as a closed line loop on the ground.
-    Polygon {
-        /// Vertices `[x, y]` in order; the loop closes itself.
-        vertices: Vec<[f64; 2]>,
-    },
-}
+/// A static obstacle (the scenario's and the wire's type): a circle is drawn as a vertical
+/// cylinder of [`OBSTACLE_HEIGHT_M`], a polygon as a closed line loop on the ground.
+pub use proto::gcs_to_uav::Obstacle;
 
 /// Foxglove `time` from nanoseconds.
 pub fn time(t_ns: u64) -> Value {
@@ -121,7 +108,7 @@ fn push(e: &mut serde_json::Map<String, Value>, list: &str, item: Value) {
 pub fn scene_update<I: std::fmt::Display>(
     t_ns: u64,
     uavs: &[(I, [f64; 3], f64)],
-    obstacles: &[ObstacleShape2d],
+    obstacles: &[Obstacle],
 ) -> Value {
     let mut entities = Vec::with_capacity(uavs.len() + obstacles.len());
     for (id, p, safe_radius) in uavs {
@@ -162,7 +149,7 @@ pub fn scene_update<I: std::fmt::Display>(
         let mut e = entity(t_ns, format!("obstacle/{i}"));
         let grey = color(0.6, 0.6, 0.6, 0.8);
         match obstacle {
-            ObstacleShape2d::Circle { center, radius_m } => push(
+            Obstacle::Circle { center, radius_m } => push(
                 &mut e,
                 "cylinders",
                 json!({
@@ -173,7 +160,7 @@ pub fn scene_update<I: std::fmt::Display>(
                     "color": grey,
                 }),
             ),
-            ObstacleShape2d::Polygon { vertices } => {
+            Obstacle::Polygon { vertices } => {
                 let points: Vec<Value> = vertices
                     .iter()
                     .map(|v| json!({ "x": v[0], "y": v[1], "z": 0.0 }))

@@ -10,7 +10,7 @@ use mcap::write::NoSeek;
 use mcap::{Compression, WriteOptions, Writer};
 use serde::Serialize;
 
-use crate::foxglove::{self, ObstacleShape2d};
+use crate::foxglove::{self, Obstacle};
 use crate::{JSON_ENCODING, JSONSCHEMA_ENCODING, JsonSchema, RAW_ENCODING, RecordError};
 
 /// How the recorder cuts and compresses chunks.
@@ -191,7 +191,7 @@ impl<W: Write + Seek> Recorder<W> {
         &mut self,
         t_ns: u64,
         uavs: &[(I, [f64; 3], f64)],
-        obstacles: &[ObstacleShape2d],
+        obstacles: &[Obstacle],
     ) -> Result<(), RecordError> {
         let msg = foxglove::scene_update(t_ns, uavs, obstacles);
         self.write_json(

@@ -2,7 +2,7 @@
 
 use std::io::Cursor;
 
-use record::foxglove::{self, ObstacleShape2d};
+use record::foxglove::{self, Obstacle};
 use record::{Recorder, RecorderConfig, read_all};
 use serde_json::Value;
 
@@ -95,11 +95,11 @@ fn frame_transforms_match_the_schema() {
 #[test]
 fn scene_update_matches_the_schema() {
     let obstacles = [
-        ObstacleShape2d::Circle {
+        Obstacle::Circle {
             center: [10.0, -5.0],
             radius_m: 8.0,
         },
-        ObstacleShape2d::Polygon {
+        Obstacle::Polygon {
             vertices: vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]],
         },
     ];

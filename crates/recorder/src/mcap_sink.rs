@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
-use record::foxglove::ObstacleShape2d;
+use record::foxglove::Obstacle;
 use record::{Recorder, topics};
 use serde::Serialize;
 
@@ -15,7 +15,7 @@ use crate::sink::{Recorded, Sink};
 pub struct McapSink<W: Write + Seek> {
     recorder: Recorder<W>,
     positions: BTreeMap<u32, [f64; 3]>,
-    obstacles: Vec<ObstacleShape2d>,
+    obstacles: Vec<Obstacle>,
     safe_radius_m: f64,
     last_tf_ns: Option<u64>,
     last_scene_ns: Option<u64>,
@@ -41,19 +41,6 @@ pub struct ScenarioRecord<'a> {
     pub toml: String,
 }
 
-/// A scenario obstacle as the Foxglove scene draws it.
-pub fn foxglove_obstacle(o: &scenario::Obstacle) -> ObstacleShape2d {
-    match o {
-        scenario::Obstacle::Circle { center, radius_m } => ObstacleShape2d::Circle {
-            center: *center,
-            radius_m: *radius_m,
-        },
-        scenario::Obstacle::Polygon { vertices } => ObstacleShape2d::Polygon {
-            vertices: vertices.clone(),
-        },
-    }
-}
-
 const TF_PERIOD_NS: u64 = 100_000_000;
 const SCENE_PERIOD_NS: u64 = 1_000_000_000;
 
@@ -61,7 +48,7 @@ impl<W: Write + Seek> McapSink<W> {
     /// A sink writing to `recorder`; the scene shows `obstacles` and each UAV's safe-distance
     /// circle (radius = half the pair safe distance, so two circles touch at the safe distance).
     pub fn new(recorder: Recorder<W>, scenario: &scenario::Scenario) -> Self {
-        let obstacles = scenario.obstacles.iter().map(foxglove_obstacle).collect();
+        let obstacles = scenario.obstacles.clone();
         let mut sink = Self {
             recorder,
             positions: BTreeMap::new(),

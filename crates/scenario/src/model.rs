@@ -218,22 +218,10 @@ pub enum RouteMode {
     Patrol,
 }
 
-/// A static obstacle in the horizontal plane (it extends over all altitudes).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Obstacle {
-    /// A disc.
-    Circle {
-        /// Centre, [x, y] metres.
-        center: [f64; 2],
-        /// Radius, metres, > 0.
-        radius_m: f64,
-    },
-    /// A simple polygon, convex or not, vertices in either winding order.
-    Polygon {
-        /// At least 3 vertices, [x, y] metres, no self-intersection.
-        vertices: Vec<[f64; 2]>,
-    },
-}
+/// A static obstacle in the horizontal plane (it extends over all altitudes): the wire's type,
+/// so the GCS sends a scenario's obstacles as they are. Loading a file checks a circle's radius
+/// is > 0 and a polygon has at least 3 vertices and no self-intersection.
+pub use proto::gcs_to_uav::Obstacle;
 
 /// A scheduled fault: a window active for `from_s <= t < to_s`, or a crash at `at_s`.
 #[derive(Debug, Clone, PartialEq)]

@@ -12,19 +12,6 @@ pub fn write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) {
     }
 }
 
-/// A scenario obstacle as the plots draw it.
-pub fn plot_obstacle(o: &scenario::Obstacle) -> plots::Obstacle2d {
-    match o {
-        scenario::Obstacle::Circle { center, radius_m } => plots::Obstacle2d::Circle {
-            center: *center,
-            radius_m: *radius_m,
-        },
-        scenario::Obstacle::Polygon { vertices } => plots::Obstacle2d::Polygon {
-            vertices: vertices.clone(),
-        },
-    }
-}
-
 fn try_write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) -> anyhow::Result<()> {
     let read = record::read_file(mcap)?;
     let a = analyze(&read.messages, scenario, Vec::new());
@@ -38,7 +25,6 @@ fn try_write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) -> an
             waypoints: u.route.clone(),
         })
         .collect();
-    let obstacles: Vec<plots::Obstacle2d> = scenario.obstacles.iter().map(plot_obstacle).collect();
     let marks: Vec<plots::ObstacleViolationMark> = a
         .judgement
         .obstacle_violations
@@ -55,7 +41,7 @@ fn try_write_plots(out: &Path, scenario: &scenario::Scenario, mcap: &Path) -> an
         &plots::FlightPlot {
             title: &title,
             tracks: &tracks,
-            obstacles: &obstacles,
+            obstacles: &scenario.obstacles,
             obstacle_violations: &marks,
             obstacle_clearance_m: Some(a.judgement.required_obstacle_clearance_m),
         },

@@ -3,7 +3,7 @@
 
 #![allow(dead_code)]
 
-use plots::{Obstacle2d, SeparationSeries, Track};
+use plots::{Obstacle, SeparationSeries, Track};
 
 /// Sampling period of the synthetic tracks (10 Hz, as in the paper's HIL run).
 pub const DT: f64 = 0.1;
@@ -122,13 +122,13 @@ pub fn separations() -> Vec<SeparationSeries> {
 }
 
 /// A circle, a convex and a non-convex polygon, away from the lanes.
-pub fn obstacles() -> Vec<Obstacle2d> {
+pub fn obstacles() -> Vec<Obstacle> {
     vec![
-        Obstacle2d::Circle {
+        Obstacle::Circle {
             center: [120.0, 120.0],
             radius_m: 25.0,
         },
-        Obstacle2d::Polygon {
+        Obstacle::Polygon {
             vertices: vec![
                 [-160.0, 100.0],
                 [-110.0, 100.0],
@@ -136,7 +136,7 @@ pub fn obstacles() -> Vec<Obstacle2d> {
                 [-160.0, 130.0],
             ],
         },
-        Obstacle2d::Polygon {
+        Obstacle::Polygon {
             vertices: vec![
                 [100.0, -160.0],
                 [160.0, -160.0],
