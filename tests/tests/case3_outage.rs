@@ -97,4 +97,6 @@ fn case3_outage_drops_uav1_heartbeats_only_in_its_window() {
         r.stdout,
         common::tail(&r.stderr, 20)
     );
+    // Kept only when an assertion failed, for the diagnosis.
+    let _ = std::fs::remove_dir_all(&out);
 }

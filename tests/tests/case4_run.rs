@@ -55,4 +55,5 @@ fn case4_under_hil_run_arrives_without_violation() {
     let sims = common::sim_spread::sim_spread("paper-case4", &sim_out);
     common::sim_spread::assert_run_within_sims(&s, &sims);
     let _ = std::fs::remove_dir_all(&sim_out);
+    let _ = std::fs::remove_dir_all(&out);
 }

@@ -248,4 +248,5 @@ fn crossing_patrol_lands_everyone_and_records_everything() {
     let sims = common::sim_spread::sim_spread(scenario::DEFAULT_SCENARIO, &sim_out);
     common::sim_spread::assert_run_within_sims(&s, &sims);
     let _ = std::fs::remove_dir_all(&sim_out);
+    let _ = std::fs::remove_dir_all(&out);
 }
