@@ -33,9 +33,15 @@ pub fn run(
     let (tx, inbox) = net::receive_queue();
     let uplink = net::multicast_receiver(args.groups.uplink, args.groups.interface)
         .with_context(|| format!("joining the uplink group {}", args.groups.uplink))?;
-    net::spawn_receiver("uplink", uplink, tx.clone(), |bytes, _| {
-        Inbound::Datagram(bytes)
-    })?;
+    // Each payload sends a heartbeat and a status per period.
+    let uplink_limit = launch::payload_source_limit(&scenario, args.speed, 2.0);
+    let uplink_receiver = net::spawn_receiver(
+        "uplink",
+        uplink,
+        tx.clone(),
+        |bytes, _| Inbound::Datagram(bytes),
+        Some(uplink_limit),
+    )?;
     let interactive = std::io::stdin().is_terminal();
     if interactive {
         spawn_stdin(tx)?;
@@ -120,6 +126,8 @@ pub fn run(
             "commands_sent": gcs.sent,
             "phase": format!("{:?}", gcs.timeline.phase()),
             "rejected": gcs.verifier.counters(),
+            "uplink_queue_full": uplink_receiver.queue_full(),
+            "uplink_rate_limited": uplink_receiver.rate_limited(),
             "uavs": statuses,
             "lost": gcs.timeline.lost(),
             "reports": reports,

@@ -215,5 +215,27 @@ fn floods_without_the_key_cannot_disturb_the_swarm() {
         represented, rejected,
         "the records stand for every rejection the recorder counted: {recorder:#}"
     );
+    // Each flood comes from one socket: the air and the GCS cut it to a payload's rate before
+    // verifying anything, and the summary says so.
+    let plant = common::read_json(&out.join("counters/plant.json"));
+    let gcs = common::read_json(&out.join("counters/gcs.json"));
+    let air_limited = plant["air_rate_limited"]
+        .as_u64()
+        .expect("air_rate_limited");
+    let uplink_limited = gcs["uplink_rate_limited"]
+        .as_u64()
+        .expect("uplink_rate_limited");
+    eprintln!(
+        "rate-limited: {air_limited} at the air, {uplink_limited} at the GCS's uplink; the air rejected {}",
+        plant["air"]["rejected"]
+    );
+    assert!(air_limited > 0 && uplink_limited > 0, "{plant:#}\n{gcs:#}");
+    let notes = s["notes"].as_array().expect("notes");
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.as_str().is_some_and(|n| n.contains("rate limit"))),
+        "{notes:#?}"
+    );
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -8,6 +8,7 @@ mod argv;
 pub mod gcs;
 pub mod payload;
 pub mod plant;
+mod rate_limits;
 pub mod record;
 mod start;
 
@@ -15,5 +16,6 @@ pub use argv::to_argv;
 pub use gcs::{GCS_FINISHED_NOT_ALL_LANDED, GcsArgs};
 pub use payload::FlyArgs;
 pub use plant::PlantArgs;
+pub use rate_limits::payload_source_limit;
 pub use record::RecordArgs;
 pub use start::{GroupArgs, KeyArgs, load_scenario, stop_flag};

@@ -13,6 +13,7 @@ mod keyfile;
 mod layout;
 mod recorder_link;
 mod reject_tally;
+pub mod source_limit;
 mod udp;
 
 pub use crate::clock::{SPEED_RANGE, SimClock, check_speed, wall_us};
@@ -23,7 +24,8 @@ pub use crate::recorder_link::{
     RecorderLink, Taken, spawn_link_listener,
 };
 pub use crate::reject_tally::{REJECT_LOG_EVERY, RejectTally};
+pub use crate::source_limit::SourceLimit;
 pub use crate::udp::{
-    MAX_UDP_PAYLOAD, RECEIVE_QUEUE, multicast_receiver, multicast_sender, receive_queue,
-    spawn_receiver, unicast,
+    MAX_UDP_PAYLOAD, RECEIVE_QUEUE, ReceiverCounters, multicast_receiver, multicast_sender,
+    receive_queue, spawn_receiver, unicast,
 };

@@ -5,6 +5,8 @@ use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 
 use socket2::{Domain, Protocol, SockAddr, Socket, Type};
 
+use crate::source_limit::{Limiter, SourceLimit};
+
 /// Largest UDP payload over IPv4: the size of every receive buffer. A swarm message is at most
 /// [`proto::MAX_DATAGRAM`] (smaller), so a longer datagram arrives whole and is rejected as too
 /// big by the decoder instead of being silently truncated to a valid-looking prefix.
@@ -60,34 +62,65 @@ pub fn receive_queue<T>() -> (std::sync::mpsc::SyncSender<T>, std::sync::mpsc::R
     std::sync::mpsc::sync_channel(RECEIVE_QUEUE)
 }
 
+/// What a receiver thread dropped instead of queueing: shared with the thread, read any time.
+#[derive(Clone, Debug, Default)]
+pub struct ReceiverCounters {
+    /// The main loop's queue was full (a flood it could not keep up with).
+    pub queue_full: std::sync::Arc<std::sync::atomic::AtomicU64>,
+    /// The datagram's source was over its [`SourceLimit`].
+    pub rate_limited: std::sync::Arc<std::sync::atomic::AtomicU64>,
+}
+
+impl ReceiverCounters {
+    /// Datagrams dropped because the queue was full.
+    pub fn queue_full(&self) -> u64 {
+        self.queue_full.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Datagrams dropped because their source was over its limit.
+    pub fn rate_limited(&self) -> u64 {
+        self.rate_limited.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
 /// Receives on `socket` in a thread of its own, handing each datagram (with its source) to
 /// `tx` after `wrap`; the thread ends when the receiving side is dropped or the socket fails.
-/// When `tx` is full the datagram is dropped and counted in the returned counter.
+/// With a `limit`, a datagram from a source over it is dropped first (see
+/// [`crate::source_limit`]); when `tx` is full the datagram is dropped. Both are counted in the
+/// returned counters.
 pub fn spawn_receiver<T: Send + 'static>(
     name: &str,
     socket: UdpSocket,
     tx: std::sync::mpsc::SyncSender<T>,
     wrap: fn(Vec<u8>, SocketAddr) -> T,
-) -> io::Result<std::sync::Arc<std::sync::atomic::AtomicU64>> {
-    use std::sync::atomic::{AtomicU64, Ordering};
+    limit: Option<SourceLimit>,
+) -> io::Result<ReceiverCounters> {
+    use std::sync::atomic::Ordering;
     use std::sync::mpsc::TrySendError;
-    let dropped = std::sync::Arc::new(AtomicU64::new(0));
-    let counter = std::sync::Arc::clone(&dropped);
+    let counters = ReceiverCounters::default();
+    let kept = counters.clone();
+    let mut limiter = limit.map(Limiter::new);
     std::thread::Builder::new()
         .name(name.to_string())
         .spawn(move || {
             let mut buf = vec![0u8; MAX_UDP_PAYLOAD];
             while let Ok((n, src)) = socket.recv_from(&mut buf) {
+                if let Some(l) = limiter.as_mut()
+                    && !l.admit(src, std::time::Instant::now())
+                {
+                    kept.rate_limited.fetch_add(1, Ordering::Relaxed);
+                    continue;
+                }
                 match tx.try_send(wrap(buf[..n].to_vec(), src)) {
                     Ok(()) => {}
                     Err(TrySendError::Full(_)) => {
-                        counter.fetch_add(1, Ordering::Relaxed);
+                        kept.queue_full.fetch_add(1, Ordering::Relaxed);
                     }
                     Err(TrySendError::Disconnected(_)) => return,
                 }
             }
         })?;
-    Ok(dropped)
+    Ok(counters)
 }
 
 #[cfg(test)]
@@ -100,14 +133,14 @@ mod tests {
         let rx = unicast("127.0.0.1:0".parse().unwrap()).unwrap();
         let addr = rx.local_addr().unwrap();
         let (tx, inbox) = std::sync::mpsc::sync_channel(4);
-        let dropped = spawn_receiver("test", rx, tx, |b, _| b).unwrap();
+        let dropped = spawn_receiver("test", rx, tx, |b, _| b, None).unwrap();
         let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
         for i in 0..20u8 {
             sender.send_to(&[i], addr).unwrap();
         }
         // Nothing is taken: four wait, the rest is dropped once the thread has read them all.
         let deadline = std::time::Instant::now() + Duration::from_secs(30);
-        while dropped.load(std::sync::atomic::Ordering::Relaxed) < 16 {
+        while dropped.queue_full() < 16 {
             assert!(std::time::Instant::now() < deadline, "never dropped");
             std::thread::sleep(Duration::from_millis(5));
         }

@@ -54,13 +54,16 @@ impl Radio {
                 (s, r, SocketAddr::V4(group))
             }
         };
+        // No per-source limit: through the air every neighbour's heartbeat comes from one
+        // source, the air.
         let mesh_dropped =
-            net::spawn_receiver("radio", mesh_rx, tx.clone(), |b, _| Inbound::Radio(b))?;
+            net::spawn_receiver("radio", mesh_rx, tx.clone(), |b, _| Inbound::Radio(b), None)?
+                .queue_full;
         let (downlink_group, uplink) = args.groups()?;
         let downlink = net::multicast_receiver(downlink_group, args.interface)
             .with_context(|| format!("joining the GCS group {downlink_group}"))?;
         let downlink_dropped =
-            net::spawn_receiver("downlink", downlink, tx, |b, _| Inbound::Gcs(b))?;
+            net::spawn_receiver("downlink", downlink, tx, |b, _| Inbound::Gcs(b), None)?.queue_full;
         let uplink_socket = net::multicast_sender(args.interface).context("uplink socket")?;
         Ok((
             Self {

@@ -51,6 +51,9 @@ pub struct PlantCounters {
     pub commands_after_crash: u64,
     /// Datagrams dropped at the air socket because the plant's queue was full (a flood).
     pub air_queue_dropped: u64,
+    /// Datagrams dropped at the air socket because their source sent more than a payload may
+    /// (`launch::payload_source_limit`): a flood from one socket.
+    pub air_rate_limited: u64,
     /// How long the plant waited for late payloads (see [`pacing`]).
     pub pacing: pacing::PacingCounters,
     /// How long the plant waited for the recorder (see [`recorder_pacing`]).
@@ -90,10 +93,16 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
     let mut air = AirEmulator::new(key.clone());
     let air_socket = net::unicast(args.air).with_context(|| format!("air socket {}", args.air))?;
     let (air_tx, air_inbox) = net::receive_queue();
-    let air_queue_dropped =
-        net::spawn_receiver("air", air_socket.try_clone()?, air_tx, |bytes, src| {
-            (bytes, src)
-        })?;
+    // A payload sends the air one heartbeat a period: a flood from one socket is cut to a few
+    // times that before anything is verified.
+    let air_limit = launch::payload_source_limit(&scenario, args.speed, 1.0);
+    let air_receiver = net::spawn_receiver(
+        "air",
+        air_socket.try_clone()?,
+        air_tx,
+        |bytes, src| (bytes, src),
+        Some(air_limit),
+    )?;
     let mut tap = Tap {
         link: args.recorder.map(net::RecorderLink::connect).transpose()?,
         signers: ids
@@ -187,7 +196,8 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
     counters.tapped = tap.sent;
     counters.pacing = pacer.counters.clone();
     counters.recorder_pacing = recorder_pacer.counters.clone();
-    counters.air_queue_dropped = air_queue_dropped.load(Ordering::Relaxed);
+    counters.air_queue_dropped = air_receiver.queue_full();
+    counters.air_rate_limited = air_receiver.rate_limited();
     counters.air = air.counters;
     // Everything tapped reaches the recorder before the counters say it was sent.
     let link = tap.link.as_mut().map(|l| l.close(net::CLOSE_WITHIN));

@@ -45,18 +45,22 @@ pub fn run(args: launch::RecordArgs) -> Result<()> {
         net::unicast(args.listen).with_context(|| format!("recorder socket {}", args.listen))?,
         tx.clone(),
         |bytes, _| Inbound::Datagram(bytes, net::wall_us()),
+        // Nothing is limited: the recorder keeps what it hears (the plant's tap is one source).
+        None,
     )?;
     net::spawn_receiver(
         "downlink",
         net::multicast_receiver(args.groups.downlink, args.groups.interface)?,
         tx.clone(),
         |bytes, _| Inbound::Datagram(bytes, net::wall_us()),
+        None,
     )?;
     net::spawn_receiver(
         "uplink",
         net::multicast_receiver(args.groups.uplink, args.groups.interface)?,
         tx,
         |bytes, _| Inbound::Datagram(bytes, net::wall_us()),
+        None,
     )?;
     let recorder = record::create_file(&args.out, record::RecorderConfig::default())
         .with_context(|| format!("creating {}", args.out.display()))?;

@@ -55,6 +55,7 @@ pub fn verdict_from_recording(
     }
     notes.extend(plant_lateness(&files));
     notes.extend(plant_pacing(&files));
+    notes.extend(rate_limited(&files));
     notes.extend(recorder_pacing(&files));
     for (reason, n) in &a.rejected {
         notes.push(format!(
@@ -89,6 +90,25 @@ fn plant_lateness(files: &[(String, serde_json::Value)]) -> Option<String> {
     (share(late_steps, steps) > 0.01 || share(late_commands, commands) > 0.01).then(|| {
         format!(
             "the machine did not keep up with --speed: {late_steps} of {steps} plant steps started late and {late_commands} of {commands} velocity commands missed their step (a lower --speed flies closer to hil sim)"
+        )
+    })
+}
+
+/// Datagrams the air (plant) and the GCS's uplink dropped because their source sent more than a
+/// payload may: a flood from one socket, cut before it was verified.
+fn rate_limited(files: &[(String, serde_json::Value)]) -> Option<String> {
+    let count = |file: &str, key: &str| {
+        files
+            .iter()
+            .find(|(name, _)| name == file)
+            .and_then(|(_, v)| v[key].as_u64())
+            .unwrap_or(0)
+    };
+    let air = count("plant.json", "air_rate_limited");
+    let uplink = count("gcs.json", "uplink_rate_limited");
+    (air + uplink > 0).then(|| {
+        format!(
+            "sources over a payload's rate limit: {air} datagram(s) dropped at the air, {uplink} at the GCS's uplink, before verification"
         )
     })
 }
