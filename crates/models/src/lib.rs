@@ -27,26 +27,10 @@ pub fn plant_config(scenario: &Scenario, seed: u64) -> world::PlantConfig {
     }
 }
 
-/// The scenario's link topology as the air model takes it.
-pub fn topology(t: &scenario::Topology) -> world::Topology {
-    match t {
-        scenario::Topology::Full => world::Topology::Full,
-        scenario::Topology::Range { range_m } => world::Topology::Range { range_m: *range_m },
-        scenario::Topology::Ring => world::Topology::Ring,
-        scenario::Topology::Line => world::Topology::Line,
-        scenario::Topology::Tree { fanout } => world::Topology::Tree {
-            fanout: *fanout as usize,
-        },
-        scenario::Topology::Explicit { edges } => world::Topology::Explicit {
-            edges: edges.iter().map(|[a, b]| (*a, *b)).collect(),
-        },
-    }
-}
-
 /// The air (radio link) model of a scenario: its network and its faults.
 pub fn air_config(scenario: &Scenario, seed: u64) -> world::AirConfig {
     let n = &scenario.network;
-    let topology = topology(&n.topology);
+    let topology = n.topology.clone();
     let mut outages = Vec::new();
     let mut faults = Vec::new();
     for f in &scenario.faults {

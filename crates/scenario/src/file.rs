@@ -148,11 +148,11 @@ impl From<Network> for FileNetwork {
             Topology::Ring => TopologyKind::Ring,
             Topology::Line => TopologyKind::Line,
             Topology::Tree { fanout } => {
-                f.fanout = Some(fanout);
+                f.fanout = Some(u32::try_from(fanout).unwrap_or(u32::MAX));
                 TopologyKind::Tree
             }
             Topology::Explicit { edges } => {
-                f.edges = Some(edges);
+                f.edges = Some(edges.iter().map(|&(a, b)| [a, b]).collect());
                 TopologyKind::Explicit
             }
         };

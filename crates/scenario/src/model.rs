@@ -153,31 +153,11 @@ impl Default for Network {
     }
 }
 
-/// Link topology. Ring, line and tree are built over the UAVs in file order (Figure 2 of the paper).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Topology {
-    /// Everybody hears everybody.
-    Full,
-    /// Two UAVs hear each other when their 3-D distance is at most `range_m`.
-    Range {
-        /// Radio range, metres.
-        range_m: f64,
-    },
-    /// UAV i hears i−1 and i+1, and the last hears the first.
-    Ring,
-    /// UAV i hears i−1 and i+1.
-    Line,
-    /// A tree in breadth-first order: UAV i's parent is (i−1)/fanout.
-    Tree {
-        /// Children per node, at least 1.
-        fanout: u32,
-    },
-    /// Only the listed undirected links exist (pairs of UAV ids).
-    Explicit {
-        /// Links as pairs of UAV ids.
-        edges: Vec<[u32; 2]>,
-    },
-}
+/// Link topology: the air model's type (`world::Topology`), so the scenario's network reaches
+/// the air as it is. Ring, line and tree are built over the UAVs in file order (Figure 2 of the
+/// paper); loading a file checks a range is > 0, a fanout at least 1 and that every explicit
+/// link joins two different UAVs of the file.
+pub use world::Topology;
 
 /// One UAV of the swarm.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

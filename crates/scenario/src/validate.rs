@@ -412,7 +412,9 @@ fn network(c: &mut Checker, n: &FileNetwork, ids: &HashMap<u32, usize>, at: &Fie
             if fanout == 0 {
                 c.fail(&at.key("fanout"), "must be at least 1");
             }
-            Topology::Tree { fanout }
+            Topology::Tree {
+                fanout: fanout as usize,
+            }
         }
         TopologyKind::Explicit => {
             let edges = c
@@ -429,7 +431,9 @@ fn network(c: &mut Checker, n: &FileNetwork, ids: &HashMap<u32, usize>, at: &Fie
                     c.fail(&eat, format!("a link from UAV {a} to itself"));
                 }
             }
-            Topology::Explicit { edges }
+            Topology::Explicit {
+                edges: edges.iter().map(|&[a, b]| (a, b)).collect(),
+            }
         }
     };
     Network {

@@ -107,7 +107,7 @@ fn every_form_round_trips() {
         Topology::Line,
         Topology::Tree { fanout: 2 },
         Topology::Explicit {
-            edges: vec![[0, 7], [7, 4_000_000_000]],
+            edges: vec![(0, 7), (7, 4_000_000_000)],
         },
     ] {
         let s = everything(topology);
