@@ -76,7 +76,7 @@ pub fn free_run_base(
 ) -> Option<u16> {
     let ephemeral = ephemeral_ports();
     // Below the ephemeral range when the window reaches into it; the whole window otherwise.
-    let to = if from.saturating_add(RUN_PORTS) < *ephemeral.start() {
+    let to = if from.saturating_add(RUN_PORTS) <= *ephemeral.start() {
         to.min(*ephemeral.start())
     } else {
         to

@@ -6,8 +6,13 @@
 //! `burst` at once. A legitimate sender stays far below its limit (the receiver sets it from
 //! what that sender is specified to send, with room); what a source sends beyond it is dropped
 //! and counted. The table holds at most [`MAX_SOURCES`] sources, so a flood from many ports
-//! cannot grow it: an idle source's full bucket is forgotten first, and while the table is full
-//! of busy sources a new one is refused (counted alike) until one falls idle.
+//! cannot grow it. A new source is never refused for want of room — it could be a payload
+//! joining late, or one whose heartbeat period is longer than the table keeps an idle source:
+//! when the table is full, the sources idle for a refill are forgotten (they come back with a
+//! full bucket, as they would have), and if none is, the table starts again empty; between two
+//! such sweeps (at most every 100 ms) a newcomer is let through untracked. A flood from more
+//! than [`MAX_SOURCES`] ports is so not limited here; the bounded queue behind and the
+//! verification still hold it.
 
 use std::collections::HashMap;
 use std::net::SocketAddr;
@@ -67,15 +72,16 @@ impl Limiter {
     /// Whether a datagram from `src` at `now` is within its source's limit (and takes a token).
     pub fn admit(&mut self, src: SocketAddr, now: Instant) -> bool {
         if !self.buckets.contains_key(&src) && self.buckets.len() >= MAX_SOURCES {
-            if self
+            let due = self
                 .swept
-                .is_none_or(|at| now.saturating_duration_since(at) >= SWEEP_EVERY)
-            {
-                self.swept = Some(now);
-                self.forget_idle(now);
+                .is_none_or(|at| now.saturating_duration_since(at) >= SWEEP_EVERY);
+            if !due {
+                return true;
             }
+            self.swept = Some(now);
+            self.forget_idle(now);
             if self.buckets.len() >= MAX_SOURCES {
-                return false;
+                self.buckets.clear();
             }
         }
         let SourceLimit { per_s, burst } = self.limit;
@@ -105,7 +111,7 @@ impl Limiter {
         let SourceLimit { per_s, burst } = self.limit;
         let refill = Duration::from_secs_f64((burst / per_s.max(f64::MIN_POSITIVE)).min(3600.0));
         self.buckets
-            .retain(|_, b| now.saturating_duration_since(b.at) < refill && b.tokens < burst);
+            .retain(|_, b| now.saturating_duration_since(b.at) < refill);
     }
 }
 
@@ -137,23 +143,38 @@ mod tests {
     }
 
     #[test]
-    fn a_flood_from_many_ports_cannot_grow_the_table_or_evict_a_busy_sender() {
+    fn a_flood_from_many_ports_neither_grows_the_table_nor_locks_out_a_slow_sender() {
+        // 5,000 ports, each once a second, and a 1 Hz payload that joins when the table is
+        // already full: the payload is never refused, the table never holds more than its room.
         let mut l = Limiter::new(SourceLimit::per_second(5.0));
         let t0 = Instant::now();
-        assert!(l.admit(addr(7), t0));
-        let mut refused = 0;
-        for port in 10_000..(10_000 + 2 * MAX_SOURCES as u16) {
-            if !l.admit(addr(port), t0) {
-                refused += 1;
+        let flood_ports = 5_000u16;
+        for second in 0..10u32 {
+            for k in 0..flood_ports {
+                let at = t0
+                    + Duration::from_secs(u64::from(second))
+                    + Duration::from_micros(u64::from(k) * 190);
+                l.admit(addr(20_000 + k), at);
+                assert!(l.sources() <= MAX_SOURCES);
+                if second >= 1 && k == 4_321 {
+                    assert!(
+                        l.admit(addr(7), at),
+                        "the payload was refused at {second} s"
+                    );
+                }
             }
         }
-        assert_eq!(l.sources(), MAX_SOURCES);
-        assert_eq!(refused, MAX_SOURCES + 1);
-        // The busy sender kept its bucket (one token used, four left).
-        assert_eq!((0..10).filter(|_| l.admit(addr(7), t0)).count(), 4);
-        // Once the flood's sources have been idle for a refill, a new source gets in.
-        let later = t0 + Duration::from_secs(2);
-        assert!(l.admit(addr(9), later));
-        assert!(l.sources() < MAX_SOURCES);
+    }
+
+    #[test]
+    fn a_single_socket_flood_is_still_cut_while_the_table_is_full() {
+        let mut l = Limiter::new(SourceLimit::per_second(5.0));
+        let t0 = Instant::now();
+        for port in 0..MAX_SOURCES as u16 {
+            l.admit(addr(10_000 + port), t0);
+        }
+        assert!(l.admit(addr(10_000), t0));
+        let admitted = (0..1000).filter(|_| l.admit(addr(10_000), t0)).count();
+        assert_eq!(admitted, 3);
     }
 }

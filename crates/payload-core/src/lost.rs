@@ -155,8 +155,9 @@ fn airborne(e: &Entry) -> bool {
 /// `p + v·after_s` (the earliest, braking at once) and `p + v·(period + after_s)` plus the
 /// braking distance `|v|²/2a`, and never beyond `p + v·age`, where it would be had it flown on
 /// (it only slows down): the hazard is the middle of that segment, its spread half the length.
-/// It lands from `after_s + hold_s` after its last command: the latest start is taken, so the
-/// height is the highest it can be.
+/// It lands `hold_s` after it began to brake, `after_s` after its last command: the latest
+/// start is taken (its last command a period after the report, braking as long as it can
+/// take), so the height is the highest it can be.
 fn predict(last: &Entry, now_s: f64, fleet: &FleetModel) -> Option<Hazard> {
     let loss = fleet.loss;
     let p = DVec3::from(last.position);

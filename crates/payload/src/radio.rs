@@ -55,7 +55,8 @@ impl Radio {
             }
         };
         // No per-source limit: through the air every neighbour's heartbeat comes from one
-        // source, the air.
+        // source, the air (on a LAN mesh, `multicast://`, each neighbour is a source, but the
+        // radio cannot tell a flood from a swarm larger than it expects).
         let mesh_dropped =
             net::spawn_receiver("radio", mesh_rx, tx.clone(), |b, _| Inbound::Radio(b), None)?
                 .queue_full;

@@ -270,12 +270,16 @@ fn drain_commands(
         }
         loop {
             match endpoint.try_recv_command() {
+                // Once dead, nothing is taken, not even a command decided before the crash that
+                // arrives late: it would end the failsafe's braking that has begun.
+                Ok(Some(_)) if dead => counters.commands_after_crash += 1,
                 Ok(Some(c)) if cuts.dead(id, c.t_s) => counters.commands_after_crash += 1,
                 Ok(Some(c)) => {
                     counters.commands_received += 1;
-                    last_command_s.insert(id, (t, Instant::now()));
                     pacer.commanded(id, c.t_s, t);
+                    // A rejected command (non-finite) is no sign of life for the failsafe.
                     if world.submit_command(id, c.velocity, c.t_s).is_ok() {
+                        last_command_s.insert(id, (t, Instant::now()));
                         tap.send(&Message::VelocityCommand(c.to_wire()), Some(id));
                     }
                 }

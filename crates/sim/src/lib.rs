@@ -170,8 +170,10 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
             for r in routed {
                 match r {
                     Routed::Command(v) => {
-                        world.submit_command(id, v, t).ok();
-                        last_command_s.insert(id, t);
+                        // A rejected command (non-finite) is no sign of life for the failsafe.
+                        if world.submit_command(id, v, t).is_ok() {
+                            last_command_s.insert(id, t);
+                        }
                     }
                     Routed::Heartbeat(bytes) => {
                         let fates = world.route(id, &bytes, &|_| true);

@@ -180,8 +180,8 @@ impl<B: Clone> World<B> {
 
     /// The flight controller's offboard-loss failsafe ([`OFFBOARD_LOSS`]) for UAV `id`, whose
     /// payload's last command is `silent_s` old: from `after_s` it brakes at `brake_mps2` from
-    /// the command it had to a hold, from `after_s + hold_s` it descends to the ground, pending
-    /// commands forgotten. The stage is returned once, when it starts; a new command of the
+    /// the command it had to a hold, from `after_s + hold_s` it descends to the ground (still
+    /// braking horizontally if it was too fast to have stopped), pending commands forgotten. The stage is returned once, when it starts; a new command of the
     /// payload takes over again. The setpoint is a function of `silent_s` alone, so calling
     /// this more than once per step changes nothing.
     pub fn offboard_loss(&mut self, id: u32, silent_s: f64) -> Option<Failsafe> {
@@ -195,10 +195,12 @@ impl<B: Clone> World<B> {
             Some(e) => e.from,
             None => self.pending.get(&id).copied().or(self.plant.command(id))?,
         };
+        let braked_mps = loss.brake_mps2 * (silent_s - loss.after_s);
         let (stage, setpoint) = if silent_s > loss.after_s + loss.hold_s {
-            (Failsafe::Land, [0.0, 0.0, -loss.descent_mps])
+            // Descending; a UAV fast enough to be still braking goes on braking horizontally.
+            let [vx, vy, _] = braked([from[0], from[1], 0.0], braked_mps);
+            (Failsafe::Land, [vx, vy, -loss.descent_mps])
         } else {
-            let braked_mps = loss.brake_mps2 * (silent_s - loss.after_s);
             (Failsafe::Hold, braked(from, braked_mps))
         };
         // A UAV already hovering (or descending) as the failsafe would have it: nothing to do.
