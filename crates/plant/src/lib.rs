@@ -72,7 +72,6 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
     let ns = link::Namespace::new(&args.namespace).context("--namespace")?;
     let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
     let mut world = models::world(&scenario, seed)?;
-    let cuts = PowerCuts::new(models::payload_crashes(&scenario));
     let mut endpoints: BTreeMap<u32, Box<dyn PlantEndpoint>> = BTreeMap::new();
     let bridge = match args.bridge {
         Some(addr) => Some(link::udp::UdpBridge::bind(addr, key.clone())?),
@@ -122,19 +121,16 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
     let mut pacer = Pacer::new(command_period_s, world.sample_period_s());
     let mut recorder_pacer = RecorderPacer::new(world.sample_period_s());
     tracing::info!(uavs = ids.len(), speed = args.speed, "plant up");
-    let mut seqs: BTreeMap<u32, u64> = BTreeMap::new();
-    let mut last_command_s: BTreeMap<u32, (f64, Instant)> = BTreeMap::new();
+    let mut payloads = Payloads {
+        endpoints,
+        seqs: BTreeMap::new(),
+        last_command_s: BTreeMap::new(),
+        cuts: PowerCuts::new(models::payload_crashes(&scenario)),
+    };
     // One sampling instant after another, in the order of `world::World`: the states of t go
     // out; while the plant waits for its next step the payloads answer (commands decided on t,
     // heartbeats sent at t); then the step, and the copies due at the new instant.
-    publish_states(
-        &world,
-        &mut endpoints,
-        &mut tap,
-        &mut counters,
-        &mut seqs,
-        &cuts,
-    );
+    publish_states(&world, &mut payloads, &mut tap, &mut counters);
     while !stop.load(Ordering::Relaxed) && world.t_s() < scenario.duration_s {
         let deadline = schedule_origin + wall_period * (world.step_index() as u32 + 1);
         let now = Instant::now();
@@ -144,53 +140,40 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
             counters.late_steps += 1;
         }
         drain_commands(
-            &mut endpoints,
+            &mut payloads,
             &mut world,
             &mut tap,
             &mut counters,
-            &mut last_command_s,
             &mut pacer,
-            &cuts,
         );
         schedule_origin += wait_for_late_payloads(
             &mut pacer,
-            &mut endpoints,
+            &mut payloads,
             &mut world,
             &mut tap,
             &mut counters,
-            &mut last_command_s,
-            &cuts,
         );
         if let Some(link) = &tap.link {
             schedule_origin += recorder_pacer.wait(|| link.backlog());
         }
         while let Ok((bytes, src)) = air_inbox.try_recv() {
-            for r in air.receive(bytes, src, &mut world, &cuts) {
+            for r in air.receive(bytes, src, &mut world, &payloads.cuts) {
                 tap.send(&Message::Air(r), None);
             }
         }
         world.step();
         counters.steps += 1;
-        air.deliver_due(&mut world, &air_socket, &cuts);
-        publish_states(
-            &world,
-            &mut endpoints,
-            &mut tap,
-            &mut counters,
-            &mut seqs,
-            &cuts,
-        );
+        air.deliver_due(&mut world, &air_socket, &payloads.cuts);
+        publish_states(&world, &mut payloads, &mut tap, &mut counters);
         recorder_pacer.stepped(tap.sent);
     }
     // The payloads stop first: what they sent last is still recorded.
     drain_commands(
-        &mut endpoints,
+        &mut payloads,
         &mut world,
         &mut tap,
         &mut counters,
-        &mut last_command_s,
         &mut pacer,
-        &cuts,
     );
     counters.late_commands = world.late_commands();
     counters.tapped = tap.sent;
@@ -211,15 +194,28 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
     Ok(())
 }
 
+/// What the plant keeps per payload: its link, the seq of its last state sample, when its
+/// last command came (sim time and wall instant, for the failsafe), and the scripted crashes.
+struct Payloads {
+    endpoints: BTreeMap<u32, Box<dyn PlantEndpoint>>,
+    seqs: BTreeMap<u32, u64>,
+    last_command_s: BTreeMap<u32, (f64, Instant)>,
+    cuts: PowerCuts,
+}
+
 /// The states of this instant to every payload, and the states and ground truth to the recorder.
 fn publish_states(
     world: &world::World<Vec<u8>>,
-    endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
+    payloads: &mut Payloads,
     tap: &mut Tap,
     counters: &mut PlantCounters,
-    seqs: &mut BTreeMap<u32, u64>,
-    cuts: &PowerCuts,
 ) {
+    let Payloads {
+        endpoints,
+        seqs,
+        cuts,
+        ..
+    } = payloads;
     for (&id, endpoint) in endpoints.iter_mut() {
         let (Some(sample), Some(truth)) = (world.state_sample(id), world.truth_sample(id)) else {
             continue;
@@ -249,14 +245,18 @@ pub const COMMAND_LOSS_WALL: Duration = Duration::from_millis(500);
 /// crash (see [`power_cuts`]) commands nothing from its crash on, and its failsafe follows sim
 /// time alone.
 fn drain_commands(
-    endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
+    payloads: &mut Payloads,
     world: &mut world::World<Vec<u8>>,
     tap: &mut Tap,
     counters: &mut PlantCounters,
-    last_command_s: &mut BTreeMap<u32, (f64, Instant)>,
     pacer: &mut Pacer,
-    cuts: &PowerCuts,
 ) {
+    let Payloads {
+        endpoints,
+        last_command_s,
+        cuts,
+        ..
+    } = payloads;
     let t = world.t_s();
     for (&id, endpoint) in endpoints.iter_mut() {
         let dead = cuts.dead(id, t);
@@ -320,12 +320,10 @@ fn apply_offboard_loss(
 /// returns how long it waited.
 fn wait_for_late_payloads(
     pacer: &mut Pacer,
-    endpoints: &mut BTreeMap<u32, Box<dyn PlantEndpoint>>,
+    payloads: &mut Payloads,
     world: &mut world::World<Vec<u8>>,
     tap: &mut Tap,
     counters: &mut PlantCounters,
-    last_command_s: &mut BTreeMap<u32, (f64, Instant)>,
-    cuts: &PowerCuts,
 ) -> Duration {
     let t = world.t_s();
     if pacer.behind(t).is_empty() {
@@ -334,7 +332,7 @@ fn wait_for_late_payloads(
     let started = Instant::now();
     let late = loop {
         thread::sleep(pacing::POLL);
-        drain_commands(endpoints, world, tap, counters, last_command_s, pacer, cuts);
+        drain_commands(payloads, world, tap, counters, pacer);
         let behind = pacer.behind(t);
         if behind.is_empty() || started.elapsed() >= pacing::PATIENCE {
             break behind;
