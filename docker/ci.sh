@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # CI's proof of job 2 with a swarm of boards (needs Docker, docker-compose and root):
-#   1. the crossing patrol with all eight UAVs on boards and 20 % loss carried out on every
-#      board's radio link (an nftables rule on the link drops the air's copies at random);
-#   2. Case 3 with its ten UAVs on boards: UAV 1's two-second outage is a real cut of its radio
-#      link (ip link down), and the recording shows the copies sent into the cut link only then;
-#   3. nothing is left: no container, network, bridge or nftables table of the bench.
-# Each run must PASS. OUT (default out/ci-boards) keeps both runs' folders.
+#   1. the crossing patrol with all eight UAVs on boards, 20 % loss carried out on every board's
+#      radio link (an nftables rule on the link drops the air's copies at random) and UAV 113's
+#      two-second outage as a real cut of its radio link (ip link down): the recording shows
+#      the copies sent into the cut link only then, the plant's counters one cut;
+#   2. nothing is left: no container, network, bridge or nftables table of the bench.
+# The run must PASS. One run proves both faults: a second swarm run would add minutes to CI.
+# OUT (default out/ci-boards) keeps the run's folder.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -27,18 +28,13 @@ leftovers() {
 "$here/build.sh"
 [[ -z "$(leftovers)" ]] || { say "leftovers of an earlier bench before the start: $(leftovers)"; exit 1; }
 
-say "1/2: the crossing patrol, 8 boards, 20 % loss on every radio link (nftables on each link)"
-PROJECT=$project SCENARIO="$here/scenarios/crossing-patrol-loss20.toml" OUT="$out/patrol-loss20" \
+say "the crossing patrol, 8 boards, 20 % loss on every radio link (nftables), UAV 113 cut 100-102 s (ip link down)"
+PROJECT=$project SCENARIO="$here/scenarios/crossing-patrol-link-faults.toml" OUT="$out/patrol" \
     "$here/swarm.sh"
-python3 "$here/link_windows.py" "$out/patrol-loss20/run.mcap" --expect-links 8 --expect-no-cut \
-    --counters "$out/patrol-loss20/counters/plant.json" --expect-loss 0.2
-
-say "2/2: Case 3, 10 boards, UAV 1's radio cut from 75 s to 77 s (ip link down)"
-PROJECT=$project SCENARIO=paper-case3 OUT="$out/case3" "$here/swarm.sh"
-# The copies sent into a cut link: to UAV 1 only, and only in its outage [75, 77).
-python3 "$here/link_windows.py" "$out/case3/run.mcap" --expect-links 10 --expect-cut 1:75:77 \
-    --counters "$out/case3/counters/plant.json"
+# The copies sent into a cut link: to UAV 113 only, and only in its outage [100, 102).
+python3 "$here/link_windows.py" "$out/patrol/run.mcap" --expect-links 8 --expect-cut 113:100:102 \
+    --counters "$out/patrol/counters/plant.json" --expect-loss 0.2
 
 left="$(leftovers)"
 [[ -z "$left" ]] || { say "left behind: $left"; exit 1; }
-say "both board runs passed; no container, network, bridge or nftables table left"
+say "the board run passed; no container, network, bridge or nftables table left"
