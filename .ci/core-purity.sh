@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The cores (avoidance, wire, fusion, plant model, payload core, GCS timeline, judge) and the
+# The cores (avoidance and ORCA, wire, fusion, plant model, payload core, GCS timeline, judge) and the
 # pure libraries under the drivers (scenario, models, MCAP format, plots, campaigns) must not be
 # able to reach IO: no socket, shared-memory, signal, thread-pool, async or argument-parsing
 # crate may appear among their normal dependencies. The drivers (`payload`, `gcs`, the crates
@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-cores=(avoid proto mesh world payload-core gcs-core judge scenario models record plots sweep)
+cores=(avoid orca proto mesh world payload-core gcs-core judge scenario models record plots sweep)
 forbidden='^(net|link|clap|signal-hook|nix|socket2|iceoryx2|tokio|mio|rayon|crossbeam-channel|tracing-subscriber)$'
 
 status=0

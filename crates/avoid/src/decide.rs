@@ -46,10 +46,6 @@ pub fn decide(
     )
 }
 
-fn finite_or_zero(x: f64) -> f64 {
-    if x.is_finite() { x } else { 0.0 }
-}
-
 /// [`decide`] with caller-owned buffers.
 pub fn decide_with(
     scratch: &mut Scratch,
@@ -60,25 +56,8 @@ pub fn decide_with(
     obstacles: &Obstacles,
 ) -> Decision {
     let rp = params.resolve();
-    let desired = DVec3::new(
-        finite_or_zero(desired_velocity.x),
-        finite_or_zero(desired_velocity.y),
-        finite_or_zero(desired_velocity.z),
-    );
-    let mut decision = Decision {
-        mode: DecisionMode::Free,
-        desired,
-        chosen: desired,
-        cost: 0.0,
-        candidates_tried: 0,
-        constraints: Vec::new(),
-        fallback: None,
-        neighbours_in_range: 0,
-        neighbours_ignored: 0,
-        intruders: 0,
-        obstacles_in_range: 0,
-        variant: rp.variant,
-    };
+    let mut decision = Decision::free(desired_velocity, rp.variant);
+    let desired = decision.desired;
     if !own.position.is_finite() || !valid_radius(own.radius_m) {
         decision.mode = DecisionMode::NoAdmissibleVelocity;
         decision.fallback = Some(Fallback::InvalidOwnState);

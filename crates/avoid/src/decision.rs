@@ -124,6 +124,29 @@ pub struct Constraint {
     pub violated: bool,
 }
 
+impl Decision {
+    /// Where every decision starts: the desired velocity (non-finite components replaced by
+    /// 0), chosen freely, nothing counted yet.
+    pub fn free(desired: DVec3, variant: Variant) -> Self {
+        let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+        let desired = DVec3::new(finite(desired.x), finite(desired.y), finite(desired.z));
+        Decision {
+            mode: DecisionMode::Free,
+            desired,
+            chosen: desired,
+            cost: 0.0,
+            candidates_tried: 0,
+            constraints: Vec::new(),
+            fallback: None,
+            neighbours_in_range: 0,
+            neighbours_ignored: 0,
+            intruders: 0,
+            obstacles_in_range: 0,
+            variant,
+        }
+    }
+}
+
 /// The result of one [`crate::decide`] call: the command and why it was chosen.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Decision {

@@ -80,7 +80,7 @@ fn effort(own: u8, other: u8, variant: Variant) -> f64 {
         std::cmp::Ordering::Less => 0.5,
         std::cmp::Ordering::Equal => match variant {
             Variant::Vo => 1.0,
-            Variant::Rvo => 0.5,
+            Variant::Rvo | Variant::Orca => 0.5,
         },
     }
 }

@@ -23,7 +23,9 @@ pub struct DecisionInputs {
 }
 
 impl DecisionInputs {
-    /// Makes the decision again.
+    /// Makes the decision again with this crate's method (a decision of
+    /// [`Variant::Orca`](crate::Variant::Orca) is the payload core's to make again:
+    /// `payload_core::decide_again` takes every variant).
     pub fn decide(&self) -> Result<Decision, ObstacleError> {
         let obstacles = Obstacles::new(&self.obstacles, &self.params)?;
         Ok(crate::decide(

@@ -238,6 +238,18 @@ impl Obstacles {
         })
     }
 
+    /// The circles as given: index in the slice given to [`Obstacles::new`], centre, radius.
+    /// For avoidance methods other than this crate's (the payload core's ORCA).
+    pub fn circles(&self) -> impl Iterator<Item = (usize, DVec2, f64)> + '_ {
+        self.circles.iter().map(|c| (c.index, c.center, c.radius))
+    }
+
+    /// The polygons as given, cleaned and counter-clockwise: index in the slice given to
+    /// [`Obstacles::new`], vertices (the closing edge implied).
+    pub fn polygons(&self) -> impl Iterator<Item = (usize, &[DVec2])> + '_ {
+        self.polygons.iter().map(|(i, v)| (*i, &v[..]))
+    }
+
     /// Width by which obstacles are expanded for planning (`safe_distance_m + margin_m`).
     pub fn planning_width_m(&self) -> f64 {
         self.safe_width + self.margin

@@ -14,6 +14,11 @@ pub enum Variant {
     /// Reciprocal velocity obstacle: the cone is translated by `(v_A + v_B) / 2`, each of two
     /// equal-priority UAVs takes half of the effort.
     Rvo,
+    /// Not this crate's method: ORCA (optimal reciprocal collision avoidance, van den Berg et
+    /// al. 2011), which the payload core runs instead of [`crate::decide`] so that users can
+    /// compare the two on the same radio, plant and judge. Handed to [`crate::decide`] anyway,
+    /// it builds reciprocal cones, as [`Variant::Rvo`].
+    Orca,
 }
 
 /// Parameters of one decision. `Default` gives the paper's values (section 4, Case 4 and §5) and

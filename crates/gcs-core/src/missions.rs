@@ -59,6 +59,7 @@ fn variant_to_wire(v: &scenario::Variant) -> u8 {
     match v {
         scenario::Variant::Vo => 0,
         scenario::Variant::Rvo => 1,
+        scenario::Variant::Orca => 2,
     }
 }
 

@@ -67,6 +67,8 @@ pub struct Payload {
     mission: Option<Mission>,
     default_avoid: avoid::Params,
     no_obstacles: avoid::Obstacles,
+    /// The local avoidance methods; the mission's variant picks one.
+    avoidance: crate::Methods,
     fusion: mesh::Fusion,
     state: Option<StateSample>,
     state_received_s: f64,
@@ -119,6 +121,7 @@ impl Payload {
             mission: None,
             default_avoid: avoid::Params::default(),
             no_obstacles: avoid::Obstacles::empty(),
+            avoidance: crate::Methods::default(),
             fusion,
             state: None,
             state_received_s: 0.0,
@@ -681,7 +684,14 @@ impl Payload {
             .map_or((&self.no_obstacles, &[][..]), |m| {
                 (&m.obstacles, &m.shapes[..])
             });
-        let decision = avoid::decide(self.avoid_params(), &own, desired, &neighbours, obstacles);
+        let params = self
+            .mission
+            .as_ref()
+            .map_or(&self.default_avoid, |m| &m.avoid);
+        let decision =
+            self.avoidance
+                .for_params(params)
+                .decide(params, &own, desired, &neighbours, obstacles);
         let chosen = decision.chosen;
         self.last_decision_mode = Some(decision.mode);
         let inputs = avoid::DecisionInputs {

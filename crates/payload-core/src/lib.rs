@@ -90,6 +90,7 @@
 //! the ground: a noisy height can report touchdown a few centimetres early, and the judge
 //! counts a UAV hovering above 0.2 m as not on the ground.
 
+mod avoidance;
 mod config;
 mod core;
 mod guidance;
@@ -104,6 +105,7 @@ mod roadmap;
 mod route;
 mod velocity_loop;
 
+pub use crate::avoidance::{Avoidance, Methods, Orca, VelocityObstacles, decide_again};
 pub use crate::config::{GROUND_HEIGHT_M, GcsSilencePolicy, PayloadConfig};
 pub use crate::core::{DEFAULT_RATES, Payload, PayloadError};
 pub use crate::guidance::{Gains, along};

@@ -121,12 +121,13 @@ impl Mission {
     }
 }
 
-/// The wire's variant number: 0 = VO (the paper), 1 = RVO (the GCS's `variant_to_wire` is the
-/// other way); any other number is refused, not flown as VO.
+/// The wire's variant number: 0 = VO (the paper), 1 = RVO, 2 = ORCA (the GCS's
+/// `variant_to_wire` is the other way); any other number is refused, not flown as VO.
 pub fn variant_from_wire(v: u8) -> Result<avoid::Variant, MissionError> {
     match v {
         0 => Ok(avoid::Variant::Vo),
         1 => Ok(avoid::Variant::Rvo),
+        2 => Ok(avoid::Variant::Orca),
         other => Err(MissionError::UnknownVariant(other)),
     }
 }

@@ -250,7 +250,11 @@ fn a_mission_with_an_unknown_avoidance_variant_is_refused_not_flown_as_vo() {
         reason.as_deref().is_some_and(|r| r.contains("variant 7")),
         "{reason:?}"
     );
-    for (wire, variant) in [(0, avoid::Variant::Vo), (1, avoid::Variant::Rvo)] {
+    for (wire, variant) in [
+        (0, avoid::Variant::Vo),
+        (1, avoid::Variant::Rvo),
+        (2, avoid::Variant::Orca),
+    ] {
         assert_eq!(payload_core::variant_from_wire(wire).unwrap(), variant);
     }
 }

@@ -122,7 +122,7 @@ pub fn verify(
             report.without_inputs += 1;
             continue;
         };
-        let Ok(again) = inputs.decide() else {
+        let Ok(again) = payload_core::decide_again(inputs) else {
             report.unreadable += 1;
             continue;
         };

@@ -127,6 +127,9 @@ pub enum Variant {
     Vo,
     /// Reciprocal velocity obstacles: each UAV takes half of the avoidance.
     Rvo,
+    /// Not the paper's method: ORCA (optimal reciprocal collision avoidance, the method of the
+    /// RVO2 library), flown in its place to compare the two.
+    Orca,
 }
 
 /// The radio link model of the air emulator.

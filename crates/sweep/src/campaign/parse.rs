@@ -219,15 +219,13 @@ fn random(r: &mut Reader<'_>, root: &DeTable<'_>) -> Option<(u64, RandomSpec)> {
         );
     }
     let variant = r
-        .choices(t, "variant", p, &["vo", "rvo"])
+        .choices(t, "variant", p, &["vo", "rvo", "orca"])
         .map(|v| {
             v.iter()
-                .map(|n| {
-                    if n == "rvo" {
-                        scenario::Variant::Rvo
-                    } else {
-                        scenario::Variant::Vo
-                    }
+                .map(|n| match n.as_str() {
+                    "rvo" => scenario::Variant::Rvo,
+                    "orca" => scenario::Variant::Orca,
+                    _ => scenario::Variant::Vo,
                 })
                 .collect()
         })

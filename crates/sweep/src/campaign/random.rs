@@ -207,6 +207,7 @@ pub(crate) fn generate(
         json!(match params.variant {
             scenario::Variant::Vo => "vo",
             scenario::Variant::Rvo => "rvo",
+            scenario::Variant::Orca => "orca",
         }),
         json!(params.cruise_altitude_m),
         json!(obstacles.len()),
