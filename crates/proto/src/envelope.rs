@@ -153,6 +153,12 @@ pub fn decode(bytes: &[u8]) -> Result<(Header, Message), DecodeError> {
     Ok((frame.header, msg))
 }
 
+/// The header of a datagram, its framing checked, its body not decoded (a copy's sequence
+/// number for the air's report costs no body decoding).
+pub fn decode_header(bytes: &[u8]) -> Result<Header, DecodeError> {
+    split(bytes, MAX_DATAGRAM).map(|frame| frame.header)
+}
+
 /// Split a datagram into header, body and tag, checking the framing.
 pub(crate) fn split(bytes: &[u8], max: usize) -> Result<Frame<'_>, DecodeError> {
     let len = bytes.len();

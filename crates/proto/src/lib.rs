@@ -44,7 +44,7 @@ mod verify;
 
 use serde::{Deserialize, Serialize};
 
-pub use envelope::{HEADER_LEN, Header, decode, encode};
+pub use envelope::{HEADER_LEN, Header, decode, decode_header, encode};
 pub use error::{DecodeError, EncodeError, Invalid};
 pub use key::{Key, KeyError};
 pub use sign::{Signer, TAG_LEN, heartbeat_datagram_len, heartbeat_entries_for_budget};

@@ -5,7 +5,7 @@ mod common;
 
 use common::*;
 use proptest::prelude::*;
-use proto::{Key, Signer, Verifier, VerifyConfig, decode, encode};
+use proto::{Key, Signer, Verifier, VerifyConfig, decode, decode_header, encode};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(512))]
@@ -16,6 +16,8 @@ proptest! {
         let (h, got) = decode(&bytes).unwrap();
         prop_assert_eq!((h.kind, h.sender, h.seq, h.timestamp_us, h.signed), (msg.kind(), sender, seq, ts, false));
         prop_assert_eq!(&got, &msg);
+        // The header alone reads the same, without the body.
+        prop_assert_eq!(decode_header(&bytes).unwrap(), h);
         prop_assert_eq!(encode(sender, seq, ts, &got, None).unwrap(), bytes);
     }
 

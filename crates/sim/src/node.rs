@@ -235,7 +235,8 @@ impl Node {
 
 /// The air's report of one heartbeat copy, for the recorder.
 pub fn air_report(t_s: f64, from: u32, to: u32, bytes: &[u8], fate: &world::Fate) -> AirReport {
-    let seq = proto::decode(bytes).map_or(0, |(h, _)| h.seq);
+    // The header alone: decoding every copy's body was 40 % of a 1,000-UAV sim.
+    let seq = proto::decode_header(bytes).map_or(0, |h| h.seq);
     let outcome = models::air_outcome(*fate);
     AirReport {
         t_s,
