@@ -71,8 +71,9 @@ pub fn air_config(scenario: &Scenario, seed: u64) -> world::AirConfig {
     }
 }
 
-/// The world (plant, air, command latency) of a scenario, shared by `hil plant` and `hil sim`.
-pub fn world(scenario: &Scenario, seed: u64) -> Result<world::World<Vec<u8>>> {
+/// The world (plant, air, command latency) of a scenario, shared by `hil plant` and `hil sim`;
+/// `B` is what a copy of a datagram carries (`hil sim` shares one allocation among the copies).
+pub fn world<B: Clone>(scenario: &Scenario, seed: u64) -> Result<world::World<B>> {
     let uavs: Vec<(u32, [f64; 2])> = scenario.uavs.iter().map(|u| (u.id, u.start)).collect();
     world::World::new(
         plant_config(scenario, seed),

@@ -81,7 +81,7 @@ pub fn run(args: launch::PlantArgs) -> Result<()> {
     // created can look dead. `hil run` sweeps the namespaces of ended runs before it starts.
     let ns = link::Namespace::new(&args.namespace).context("--namespace")?;
     let ids: Vec<u32> = scenario.uavs.iter().map(|u| u.id).collect();
-    let mut world = models::world(&scenario, seed)?;
+    let mut world = models::world::<Vec<u8>>(&scenario, seed)?;
     let mut endpoints: BTreeMap<u32, Box<dyn PlantEndpoint>> = BTreeMap::new();
     let bridge = match args.bridge {
         Some(addr) => Some(link::udp::UdpBridge::bind(addr, key.clone())?),

@@ -12,6 +12,7 @@ mod node;
 mod output;
 
 use std::collections::{BTreeMap, HashMap};
+use std::rc::Rc;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -56,7 +57,8 @@ const GCS_LATENCY_S: f64 = 0.005;
 /// Runs `scenario` to its end and returns the verdict; everything seen goes to `sink`.
 pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) -> Result<Summary> {
     let seed = options.seed.unwrap_or(scenario.seed);
-    let mut world: World<Vec<u8>> = models::world(scenario, seed)?;
+    // One allocation per datagram, shared by its copies (a 1,000-UAV swarm has ~78 per heartbeat).
+    let mut world: World<Rc<[u8]>> = models::world(scenario, seed)?;
     let mut gcs_rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6763_7300);
     let mut nodes: BTreeMap<u32, Node> = BTreeMap::new();
     for u in &scenario.uavs {
@@ -96,14 +98,15 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
         // authenticated and decoded once per instant; each receiver still admits it (order,
         // freshness, its own counters) exactly as `Verifier::open` would.
         let due = world.take_due();
-        let mut checked: HashMap<&[u8], Result<(Header, Message), Reject>> = HashMap::new();
+        // Keyed by the shared allocation, not by hashing the bytes of every copy.
+        let mut checked: HashMap<*const u8, Result<(Header, Message), Reject>> = HashMap::new();
         for (to, bytes) in &due {
             if crashed(*to, t) {
                 continue;
             }
             if let Some(node) = nodes.get_mut(to) {
                 let opened = checked
-                    .entry(bytes.as_slice())
+                    .entry(bytes.as_ptr())
                     .or_insert_with(|| authenticator.authenticate(bytes));
                 node.receive_checked(t, now_us, bytes, opened, &mut sink, &mut counts);
             }
@@ -176,6 +179,7 @@ pub fn simulate(scenario: &Scenario, options: &SimOptions, sink: &mut dyn Sink) 
                         }
                     }
                     Routed::Heartbeat(bytes) => {
+                        let bytes: Rc<[u8]> = bytes.into();
                         let fates = world.route(id, &bytes, &|_| true);
                         let reports = fates.len() as u64;
                         let c = counts.entry(Kind::Heartbeat.name().into()).or_default();
