@@ -258,6 +258,36 @@ fn unreadable_files_exit_two_with_a_message() {
     }
 }
 
+/// ORCA's decisions (`variant = "orca"`) are made again by ORCA, not by the paper's method.
+#[test]
+fn verify_makes_orcas_decisions_again_with_orca() {
+    let dir = fresh_dir("verify-orca");
+    let shown = hil(&["scenario", "show", "paper-case4"]);
+    let toml = String::from_utf8(shown.stdout).unwrap();
+    assert!(toml.contains("\n[params]\n"), "{toml}");
+    let file = dir.join("case4-orca.toml");
+    std::fs::write(
+        &file,
+        toml.replacen("\n[params]\n", "\n[params]\nvariant = \"orca\"\n", 1),
+    )
+    .unwrap();
+    simulate(file.to_str().unwrap(), &dir);
+    let (code, d) = replay_json(&dir.join("run.mcap"), &["--verify"]);
+    assert_eq!(code, Some(0), "{:#}", d["verify"]);
+    let v = &d["verify"];
+    let decisions = v["decisions"].as_u64().unwrap();
+    assert!(decisions > 1000, "{v:#}");
+    assert_eq!(v["identical"].as_u64(), Some(decisions), "{v:#}");
+    let first = record::read_file(&dir.join("run.mcap"))
+        .unwrap()
+        .messages
+        .into_iter()
+        .find(|m| m.topic == "/uav/1/decision")
+        .expect("a decision of UAV 1");
+    let json: Value = serde_json::from_slice(&first.data).unwrap();
+    assert_eq!(json["variant"], "orca");
+}
+
 #[test]
 fn verify_makes_every_recorded_decision_again_bit_for_bit() {
     let dir = fresh_dir("verify");

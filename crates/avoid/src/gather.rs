@@ -385,7 +385,7 @@ pub(crate) fn phys_time(a: &Active, v: DVec2, ctx: &Ctx<'_>) -> f64 {
 /// Step 1's vertical gate: the neighbour counts when its height, anywhere between the reported
 /// and the extrapolated one, is within `gate_m` of the own height. A UAV descending or climbing
 /// beside us is not dropped because its last vertical rate, extrapolated, carries it out.
-fn within_height_gate(reported_z: f64, extrapolated_z: f64, own_z: f64, gate_m: f64) -> bool {
+pub fn within_height_gate(reported_z: f64, extrapolated_z: f64, own_z: f64, gate_m: f64) -> bool {
     let (lo, hi) = if reported_z <= extrapolated_z {
         (reported_z, extrapolated_z)
     } else {

@@ -127,10 +127,13 @@ mod tests {
                 variant: 1,
             }
         );
-        let vo = scenario::Params {
-            variant: scenario::Variant::Vo,
-            ..p
-        };
-        assert_eq!(avoidance_to_wire(&vo).variant, 0);
+        // The payload's `variant_from_wire` reads these numbers back (its tests check 0, 1, 2).
+        for (variant, wire) in [(scenario::Variant::Vo, 0), (scenario::Variant::Orca, 2)] {
+            let q = scenario::Params {
+                variant,
+                ..p.clone()
+            };
+            assert_eq!(avoidance_to_wire(&q).variant, wire);
+        }
     }
 }

@@ -26,7 +26,8 @@
 //! the defaults), for obstacles `obstacle_tau_s` (at most 60 s). Circles become circumscribed
 //! regular 16-gons (ORCA's obstacles are polygons); polygons, convex or not, are passed whole.
 //! The record's `candidates_tried` is 0 (ORCA solves a linear program, it tests no candidates),
-//! `side` is `None`, and no fallback is reported: the LP's own fallback (the least-violating
+//! `side` is `None`, `obstacles_in_range` counts circles and whole polygons (`avoid` counts
+//! convex pieces), and no fallback is reported: the LP's own fallback (the least-violating
 //! velocity) is not visible from outside `dodgy_2d`; a chosen velocity that still conflicts is
 //! marked `violated` on its constraints instead.
 
@@ -34,7 +35,7 @@ use std::borrow::Cow;
 
 use avoid::{
     Agent, Constraint, ConstraintKind, DVec2, DVec3, Decision, DecisionMode, Fallback, Neighbour,
-    Obstacles, Params, Source, Variant,
+    Obstacles, Params, Source, Variant, within_height_gate,
 };
 use dodgy_2d::{AvoidanceOptions, Obstacle, Vec2};
 
@@ -50,7 +51,9 @@ const MAX_OBSTACLE_HORIZON_S: f64 = 60.0;
 /// RVO2's examples perturb by at most 0.1 mm/s; on the antipodal circle of eight that ring
 /// jammed for good (turning at 0.4 mm/s), with 2 % (0.1 m/s at 5 m/s) all arrive.
 const BREAKER_SHARE: f64 = 0.02;
-/// Below this (m/s) the chosen velocity is the desired one: the decision is Free.
+/// Circles smaller than this (m) are taken at this radius.
+const MIN_CIRCLE_M: f64 = 1e-3;
+/// Below this (m/s) ORCA's velocity is the one asked for: the decision is Free.
 const SAME_VELOCITY_MPS: f64 = 1e-6;
 
 /// One decision by ORCA. Total: never panics and never returns NaN, whatever the input
@@ -93,8 +96,10 @@ pub fn decide(
         let age = nb.age_s.max(0.0);
         let position = nb.position + nb.velocity * age;
         let offset = position.truncate() - here;
-        if (position.z - own.position.z).abs() > p.height_gate_m()
-            || offset.length_squared() > p.max_range_m * p.max_range_m
+        let dist2 = offset.length_squared();
+        if !within_height_gate(nb.position.z, position.z, own.position.z, p.height_gate_m())
+            || dist2 > p.max_range_m * p.max_range_m
+            || !dist2.is_finite()
         {
             continue;
         }
@@ -126,10 +131,11 @@ pub fn decide(
     let mut walls = Vec::new();
     for (index, center, radius) in obstacles.circles() {
         let clearance = here.distance(center) - radius;
-        if clearance > p.obstacle_range_m {
+        if clearance - width > p.obstacle_range_m {
             continue;
         }
-        let corner = radius / (std::f64::consts::PI / CIRCLE_SIDES as f64).cos();
+        // A zero radius would give a 16-gon of one point, whose edges dodgy_2d cannot normalise.
+        let corner = radius.max(MIN_CIRCLE_M) / (std::f64::consts::PI / CIRCLE_SIDES as f64).cos();
         let ring: Vec<DVec2> = (0..CIRCLE_SIDES)
             .map(|k| {
                 center
@@ -149,7 +155,7 @@ pub fn decide(
     }
     for (index, vertices) in obstacles.polygons() {
         let clearance = time_to_collision::polygon_clearance(vertices, here);
-        if clearance > p.obstacle_range_m {
+        if clearance - width > p.obstacle_range_m {
             continue;
         }
         polygons.push(Obstacle::Closed {
@@ -170,7 +176,9 @@ pub fn decide(
         radius: (own.radius_m + half_margin) as f32,
         avoidance_responsibility: 1.0,
     };
-    steer_clear_of_degenerate_overlap(&mut me, &agents, p.command_period_s as f32);
+    // dodgy_2d asserts a positive time step: a period too small for f32 must not become 0.
+    let step = (p.command_period_s as f32).max(f32::MIN_POSITIVE);
+    steer_clear_of_degenerate_overlap(&mut me, &agents, step);
     let neighbour_refs: Vec<Cow<'_, dodgy_2d::Agent>> = agents.iter().map(Cow::Borrowed).collect();
     let obstacle_refs: Vec<Cow<'_, Obstacle>> = polygons.iter().map(Cow::Borrowed).collect();
     let options = AvoidanceOptions {
@@ -184,7 +192,7 @@ pub fn decide(
             &obstacle_refs,
             to_f32(asked),
             p.max_speed_mps as f32,
-            p.command_period_s as f32,
+            step,
             &options,
         );
         finite_vec(DVec2::new(f64::from(v.x), f64::from(v.y)))
@@ -195,13 +203,23 @@ pub fn decide(
     } else {
         symmetry_breaker(own.id) * BREAKER_SHARE * p.max_speed_mps
     };
-    let solved = solve(preferred + breaker);
+    let asked = preferred + breaker;
+    let solved = solve(asked);
     let dv = p.max_accel_mps2 * p.command_period_s;
-    let chosen = if dv.is_finite() {
-        current + (solved - current).clamp_length_max(dv)
-    } else {
-        solved
+    // Within the acceleration limit of one period, and never above V_M (a gust may have
+    // pushed the current velocity past it).
+    let reachable = |v: DVec2| {
+        let v = if dv.is_finite() {
+            current + (v - current).clamp_length_max(dv)
+        } else {
+            v
+        };
+        v.clamp_length_max(p.max_speed_mps)
     };
+    let chosen = reachable(solved);
+    // Avoiding is ORCA moving off the velocity asked for; the acceleration limit alone is not
+    // (as `avoid` measures against the reachable projection of the desired velocity).
+    let deviated = solved.distance(asked) > SAME_VELOCITY_MPS;
     decision.chosen = chosen.extend(desired.z);
     decision.cost = chosen.distance(desired.truncate());
 
@@ -228,7 +246,7 @@ pub fn decide(
             time_to_collision_chosen_s: ttc_chosen,
             side: None,
             blocked_desired: blocked,
-            binding: blocked && chosen.distance(preferred) > SAME_VELOCITY_MPS,
+            binding: blocked && deviated,
             violated: ttc_chosen.is_some_and(|t| t <= horizon_s),
         });
     }
@@ -261,7 +279,7 @@ pub fn decide(
             time_to_collision_chosen_s: ttc_chosen,
             side: None,
             blocked_desired: blocked,
-            binding: blocked && chosen.distance(preferred) > SAME_VELOCITY_MPS,
+            binding: blocked && deviated,
             violated: ttc_chosen.is_some_and(|t| t <= tau),
         });
     }
@@ -270,7 +288,7 @@ pub fn decide(
         .sort_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
     decision.mode = if decision.intruders > 0 {
         DecisionMode::Separating
-    } else if chosen.distance(preferred) > SAME_VELOCITY_MPS {
+    } else if deviated {
         DecisionMode::Avoiding
     } else {
         DecisionMode::Free

@@ -94,6 +94,43 @@ fn nobody_around_the_desired_velocity_is_flown() {
 }
 
 #[test]
+fn alone_from_a_hover_the_acceleration_limit_is_no_avoidance() {
+    let params = Params::default();
+    let own = agent(1, 0.0, 0.0, 0.0, 0.0);
+    let d = decide(
+        &params,
+        &own,
+        DVec3::new(5.0, 0.0, 0.0),
+        &[],
+        &Obstacles::empty(),
+    );
+    assert_eq!(d.mode, DecisionMode::Free);
+    let step = params.max_accel_mps2 * params.command_period_s;
+    assert!((d.chosen.x - step).abs() < 1e-9, "{:?}", d.chosen);
+}
+
+#[test]
+fn a_neighbour_climbing_through_the_own_height_is_gated_in() {
+    // Reported 30 m below, climbing at 25 m/s, 2 s old: extrapolated 20 m above. Somewhere
+    // between, it is at the own height (Step 1's gate as the paper's method applies it).
+    let own = agent(1, 0.0, 0.0, 5.0, 0.0);
+    let climbing = Neighbour {
+        position: DVec3::new(30.0, 0.0, 30.0),
+        velocity: DVec3::new(-5.0, 0.0, 25.0),
+        age_s: 2.0,
+        ..as_neighbour(&agent(2, 0.0, 0.0, 0.0, 0.0))
+    };
+    let d = decide(
+        &Params::default(),
+        &own,
+        DVec3::new(5.0, 0.0, 0.0),
+        &[climbing],
+        &Obstacles::empty(),
+    );
+    assert_eq!(d.neighbours_in_range, 1);
+}
+
+#[test]
 fn a_head_on_pair_keeps_the_safe_distance_and_both_arrive() {
     let uavs = vec![
         agent(1, -150.0, 0.0, 0.0, 0.0),

@@ -684,6 +684,7 @@ impl Payload {
             .map_or((&self.no_obstacles, &[][..]), |m| {
                 (&m.obstacles, &m.shapes[..])
             });
+        // `avoid_params()` inline: borrowing only these fields leaves `self.avoidance` free.
         let params = self
             .mission
             .as_ref()
