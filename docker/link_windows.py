@@ -54,10 +54,11 @@ def read(path):
             else:
                 windows.append([t, t])
         cut[uav] = windows
-    return to_link, cut, heard
+    cut_copies = {uav: len(times) for uav, times in cut_times.items()}
+    return to_link, cut, heard, cut_copies
 
 
-def check_counters(args, to_link, heard, expected):
+def check_counters(args, to_link, heard, expected, cut_copies):
     """What the plant's counters say the links did."""
     links = json.load(open(args.counters))["real_links"]
     problems = []
@@ -74,7 +75,9 @@ def check_counters(args, to_link, heard, expected):
             problems.append(f"the air heard UAV {uav} at {inside[:3]} while its link was cut")
     if args.expect_loss is not None:
         p = args.expect_loss
-        for uav, n in to_link.items():
+        for uav, sent in to_link.items():
+            # A copy sent into a cut link never reaches the loss rule: not in its share.
+            n = sent - cut_copies.get(uav, 0)
             lost = links["lost_on_link"].get(str(uav), 0)
             share = lost / n
             bound = 5 * (p * (1 - p) / n) ** 0.5 + 0.01
@@ -92,7 +95,7 @@ def main():
     parser.add_argument("--counters", metavar="PLANT.json")
     parser.add_argument("--expect-loss", type=float, metavar="P")
     args = parser.parse_args()
-    to_link, cut, heard = read(args.mcap)
+    to_link, cut, heard, cut_copies = read(args.mcap)
     print(json.dumps({"to_link": to_link, "cut": cut}, sort_keys=True))
     problems = []
     if len(to_link) < args.expect_links:
@@ -112,7 +115,7 @@ def main():
             elif windows[0][0] < lo or windows[-1][1] >= hi:
                 problems.append(f"UAV {uav}: cut at {windows}, outside its outage [{lo}, {hi})")
     if args.counters:
-        problems += check_counters(args, to_link, heard, expected)
+        problems += check_counters(args, to_link, heard, expected, cut_copies)
     for p in problems:
         print(f"link_windows: {p}", file=sys.stderr)
     sys.exit(1 if problems else 0)
