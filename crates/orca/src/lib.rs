@@ -19,11 +19,13 @@
 //!
 //! Perfectly symmetric encounters deadlock ORCA. RVO2's examples perturb the preferred velocity
 //! at random by at most 0.1 mm/s; that left the antipodal circle of eight jammed in a ring for
-//! good. Here, while any neighbour is in range, it is perturbed by up to 2 % of `V_M` in a
-//! direction and by a size fixed by the UAV's id (not at random, so that a run repeats); alone,
-//! a UAV flies its preferred velocity exactly. ORCA has no pass-on-the-right rule and no truncated cones: its time horizon for neighbours is
-//! the time two UAVs at `V_M` head-on need to close the range (`max_range_m / (2 V_M)`, 7.5 s with
-//! the defaults), for obstacles `obstacle_tau_s` (at most 60 s). Circles become circumscribed
+//! good. Here, while any neighbour is in range, it is perturbed by up to 2 % of its own speed in
+//! a direction and by a size fixed by the UAV's id (not at random, so that a run repeats); alone,
+//! or holding (a preferred velocity of 0), a UAV flies its preferred velocity exactly.
+//!
+//! ORCA has no pass-on-the-right rule and no truncated cones: its time horizon for neighbours
+//! is the time two UAVs at `V_M` head-on need to close the range (`max_range_m / (2 V_M)`, 7.5 s
+//! with the defaults), for obstacles `obstacle_tau_s` (at most 60 s). Circles become circumscribed
 //! regular 16-gons (ORCA's obstacles are polygons); polygons, convex or not, are passed whole.
 //! The record's `candidates_tried` is 0 (ORCA solves a linear program, it tests no candidates),
 //! `side` is `None`, `obstacles_in_range` counts circles and whole polygons (`avoid` counts
@@ -47,9 +49,10 @@ use time_to_collision::{to_disc, to_polygon};
 const CIRCLE_SIDES: usize = 16;
 /// Longest obstacle time horizon handed to the LP (s): `obstacle_tau_s` may be infinite.
 const MAX_OBSTACLE_HORIZON_S: f64 = 60.0;
-/// The perturbation of the preferred velocity among neighbours, at most, as a share of `V_M`.
-/// RVO2's examples perturb by at most 0.1 mm/s; on the antipodal circle of eight that ring
-/// jammed for good (turning at 0.4 mm/s), with 2 % (0.1 m/s at 5 m/s) all arrive.
+/// The perturbation of the preferred velocity among neighbours, at most, as a share of its
+/// speed. RVO2's examples perturb by at most 0.1 mm/s; on the antipodal circle of eight that
+/// ring jammed for good (turning at 0.4 mm/s), with 2 % (0.1 m/s at 5 m/s) all arrive. In
+/// proportion to the speed, so that a UAV holding among neighbours does not creep.
 const BREAKER_SHARE: f64 = 0.02;
 /// Circles smaller than this (m) are taken at this radius.
 const MIN_CIRCLE_M: f64 = 1e-3;
@@ -201,7 +204,7 @@ pub fn decide(
     let breaker = if agents.is_empty() {
         DVec2::ZERO
     } else {
-        symmetry_breaker(own.id) * BREAKER_SHARE * p.max_speed_mps
+        symmetry_breaker(own.id) * BREAKER_SHARE * preferred.length()
     };
     let asked = preferred + breaker;
     let solved = solve(asked);

@@ -131,6 +131,22 @@ fn a_neighbour_climbing_through_the_own_height_is_gated_in() {
 }
 
 #[test]
+fn holding_among_neighbours_is_holding() {
+    // A neighbour in range, none in conflict: a UAV asked to hold is commanded 0.
+    let own = agent(1, 0.0, 0.0, 0.0, 0.0);
+    let far = as_neighbour(&agent(2, 60.0, 0.0, 0.0, 0.0));
+    let d = decide(
+        &Params::default(),
+        &own,
+        DVec3::ZERO,
+        &[far],
+        &Obstacles::empty(),
+    );
+    assert_eq!(d.neighbours_in_range, 1);
+    assert_eq!(d.chosen, DVec3::ZERO);
+}
+
+#[test]
 fn a_head_on_pair_keeps_the_safe_distance_and_both_arrive() {
     let uavs = vec![
         agent(1, -150.0, 0.0, 0.0, 0.0),
