@@ -6,9 +6,7 @@ use crate::candidates::{Cand, Reach, phase1, phase2};
 use crate::colregs::{Side, classify};
 use crate::cone::{Ctx, Shape};
 use crate::decision::{Constraint, Decision, DecisionMode, Fallback, Source};
-use crate::gather::{
-    Active, Agent, Neighbour, gather_neighbours, gather_obstacles, phys_time, valid_radius,
-};
+use crate::gather::{Active, Agent, Neighbour, gather_neighbours, gather_obstacles, phys_time};
 use crate::obstacles::Obstacles;
 use crate::params::{Params, Resolved};
 
@@ -58,7 +56,7 @@ pub fn decide_with(
     let rp = params.resolve();
     let mut decision = Decision::free(desired_velocity, rp.variant);
     let desired = decision.desired;
-    if !own.position.is_finite() || !valid_radius(own.radius_m) {
+    if !own.is_usable() {
         decision.mode = DecisionMode::NoAdmissibleVelocity;
         decision.fallback = Some(Fallback::InvalidOwnState);
         decision.chosen = DVec3::ZERO;

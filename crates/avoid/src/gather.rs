@@ -44,6 +44,31 @@ pub struct Neighbour {
     pub radius_m: f64,
 }
 
+impl Agent {
+    /// Usable for a decision: a finite position and a finite, non-negative radius (else the
+    /// decision is the `InvalidOwnState` hold).
+    pub fn is_usable(&self) -> bool {
+        self.position.is_finite() && valid_radius(self.radius_m)
+    }
+}
+
+impl Neighbour {
+    /// Usable by the decision of UAV `own_id`: another UAV, with finite data and a finite,
+    /// non-negative radius (else it is counted in `Decision::neighbours_ignored`).
+    pub fn is_usable_by(&self, own_id: u32) -> bool {
+        self.id != own_id
+            && self.position.is_finite()
+            && self.velocity.is_finite()
+            && self.age_s.is_finite()
+            && valid_radius(self.radius_m)
+    }
+
+    /// Where its report, extrapolated by `velocity · age`, puts it now.
+    pub fn extrapolated_position(&self) -> DVec3 {
+        self.position + self.velocity * self.age_s.max(0.0)
+    }
+}
+
 /// One velocity obstacle with what the trace needs about it.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Active {
@@ -91,12 +116,17 @@ fn effort(own: u8, other: u8, variant: Variant) -> f64 {
 /// (a fresh report costs nothing; a 2 s outage at 2 m/s² adds 4 m). Without an acceleration
 /// limit nothing bounds the change, and the margin alone is kept.
 fn staleness_growth(rp: &Resolved, age_s: f64) -> f64 {
+    staleness_growth_m(rp.dv / rp.period, rp.vmax, age_s)
+}
+
+/// [`staleness_growth`] from the acceleration limit and `V_M` themselves, for other methods
+/// (ORCA) that widen a stale neighbour the same way.
+pub fn staleness_growth_m(accel_mps2: f64, max_speed_mps: f64, age_s: f64) -> f64 {
     let age = age_s.max(0.0);
-    let accel = rp.dv / rp.period;
-    if !accel.is_finite() {
+    if !accel_mps2.is_finite() {
         return 0.0;
     }
-    (0.5 * accel * age * age).min(rp.vmax * age)
+    (0.5 * accel_mps2 * age * age).min(max_speed_mps * age)
 }
 
 /// Opening speed asked of a pair inside the margin band, at distance `dist` between the safe
@@ -125,16 +155,11 @@ pub(crate) fn gather_neighbours(
     decision: &mut Decision,
 ) {
     for nb in neighbours {
-        if nb.id == own.id
-            || !nb.position.is_finite()
-            || !nb.velocity.is_finite()
-            || !nb.age_s.is_finite()
-            || !valid_radius(nb.radius_m)
-        {
+        if !nb.is_usable_by(own.id) {
             decision.neighbours_ignored += 1;
             continue;
         }
-        let pos = nb.position + nb.velocity * nb.age_s.max(0.0);
+        let pos = nb.extrapolated_position();
         if !within_height_gate(nb.position.z, pos.z, own.position.z, rp.height) {
             continue;
         }

@@ -153,7 +153,7 @@ mod polygon;
 pub use colregs::Side;
 pub use decide::{Scratch, decide, decide_with};
 pub use decision::{Constraint, ConstraintKind, Decision, DecisionMode, Fallback, Source};
-pub use gather::{Agent, Neighbour, within_height_gate};
+pub use gather::{Agent, Neighbour, staleness_growth_m, within_height_gate};
 pub use glam::{DVec2, DVec3};
 pub use inputs::{DecisionInputs, DecisionRecord, RouteState};
 pub use obstacles::{ConvexPiece, ObstacleError, ObstacleShape, Obstacles};

@@ -37,7 +37,7 @@ use std::borrow::Cow;
 
 use avoid::{
     Agent, Constraint, ConstraintKind, DVec2, DVec3, Decision, DecisionMode, Fallback, Neighbour,
-    Obstacles, Params, Source, Variant, within_height_gate,
+    Obstacles, Params, Source, Variant, staleness_growth_m, within_height_gate,
 };
 use dodgy_2d::{AvoidanceOptions, Obstacle, Vec2};
 
@@ -71,7 +71,7 @@ pub fn decide(
     let p = params.clone().validated().unwrap_or_default();
     let mut decision = Decision::free(desired_velocity, Variant::Orca);
     let desired = decision.desired;
-    if !own.position.is_finite() || !valid_radius(own.radius_m) {
+    if !own.is_usable() {
         decision.mode = DecisionMode::NoAdmissibleVelocity;
         decision.chosen = DVec3::ZERO;
         decision.cost = desired.truncate().length();
@@ -87,17 +87,12 @@ pub fn decide(
     let mut agents = Vec::new();
     let mut pairs = Vec::new();
     for nb in neighbours {
-        if nb.id == own.id
-            || !nb.position.is_finite()
-            || !nb.velocity.is_finite()
-            || !nb.age_s.is_finite()
-            || !valid_radius(nb.radius_m)
-        {
+        if !nb.is_usable_by(own.id) {
             decision.neighbours_ignored += 1;
             continue;
         }
         let age = nb.age_s.max(0.0);
-        let position = nb.position + nb.velocity * age;
+        let position = nb.extrapolated_position();
         let offset = position.truncate() - here;
         let dist2 = offset.length_squared();
         if !within_height_gate(nb.position.z, position.z, own.position.z, p.height_gate_m())
@@ -113,7 +108,10 @@ pub fn decide(
         agents.push(dodgy_2d::Agent {
             position: to_f32(offset),
             velocity: to_f32(velocity),
-            radius: (nb.radius_m + half_margin + staleness_growth(&p, age)) as f32,
+            radius: (nb.radius_m
+                + half_margin
+                + staleness_growth_m(p.max_accel_mps2, p.max_speed_mps, age))
+                as f32,
             // The own responsibility is 1, so the own share is 1 / (1 + this).
             avoidance_responsibility: ((1.0 - share) / share) as f32,
         });
@@ -355,19 +353,6 @@ fn symmetry_breaker(id: u32) -> DVec2 {
     let angle = f64::from(h >> 16) / f64::from(u16::MAX) * std::f64::consts::TAU;
     let size = (1.0 + f64::from(h & 0xFFFF)) / 65_536.0;
     DVec2::from_angle(angle) * size
-}
-
-/// How far a neighbour may be from where its report, extrapolated, puts it (m): as `avoid`
-/// widens the margin of a stale report.
-fn staleness_growth(p: &Params, age_s: f64) -> f64 {
-    if !p.max_accel_mps2.is_finite() {
-        return 0.0;
-    }
-    (0.5 * p.max_accel_mps2 * age_s * age_s).min(p.max_speed_mps * age_s)
-}
-
-fn valid_radius(r: f64) -> bool {
-    r.is_finite() && r >= 0.0
 }
 
 fn finite_vec(v: DVec2) -> DVec2 {
